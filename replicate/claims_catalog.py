@@ -128,6 +128,7 @@ _ABSTRACT = "Abstract (ar5iv 2206.03652, verbatim)"
 _MODEL_FIG = "shared/MODEL.md, 'Figures to reproduce' (paraphrase of the paper)"
 _MODEL_KEY = "shared/MODEL.md, 'Key numbers' (paraphrase of the paper)"
 _ISSUE15 = "issue 15, the project's referee review (paraphrase of the paper)"
+_ISSUE14 = "issue 14 (the paper's 'energy landscape' and hysteresis; paraphrase of the paper)"
 
 CLAIMS: tuple[Claim, ...] = (
     # ------------------------------------------------------------------ Fig 2
@@ -677,6 +678,23 @@ CLAIMS: tuple[Claim, ...] = (
         source=_ABSTRACT,
     ),
     # ------------------------------------------------------------------ Significance / Methods
+    Claim(
+        "disc-hysteresis-barrier", "Discussion",
+        "The snapthrough crosses an energy landscape: inside the bistable window an energy "
+        "barrier separates dome and tube, which makes the transition hysteretic (kappa 168 and "
+        "42 pN nm, D0 0.015 1/nm, coat 37,700 nm^2).",
+        "barrier_dome_saddle_kBT, barrier_tube_saddle_kBT across the bistable window",
+        "a barrier separates dome and tube", "qualitative",
+        ("data/landscape_barriers.csv: barrier_dome_saddle_kBT, barrier_tube_saddle_kBT per "
+         "kappa_pN_nm and lambda0_pN_per_nm",),
+        note="The paper computes equilibria only; the barrier is the project's (replicate "
+             "landscape, variational: published states are not equilibria of the energy, so it "
+             "has no landscape). Rule: a barrier > 0 at every sampled lambda0, each barrier "
+             "vanishing towards its fold, and a barrier >= 10 kBT somewhere (ledger threshold "
+             "observable_barrier_kBT: what a hysteresis that thermal fluctuations do not wash "
+             "out needs). Data: at most 5.8 kBT (kappa 168), 1.3-1.4 kBT (kappa 42).",
+        source=_ISSUE14,
+    ),
     Claim(
         "sig-energy-minimising-shapes", "Significance",
         "The computed shapes are those that minimise the bending energy (the shape equations "

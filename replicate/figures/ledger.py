@@ -85,6 +85,10 @@ THRESHOLDS: dict[str, tuple[float, str]] = {
     "domain_size": (0.01, "tube length changes by <= 1 % per doubling of the domain"),
     "energy_jump": (10.0, "|dE| at the length jump >= 10x the median |dE| between neighbours"),
     "profile": (1e-3, "coat profile within 1e-3 of the stated value (relative to D0)"),
+    "observable_barrier_kBT": (10.0, "a metastable shape outlives thermal fluctuations on "
+                                     "experimental times only behind a barrier of >= ~10 kBT "
+                                     "(Kramers: escape rate ~ exp(-barrier / kBT)); a rule of "
+                                     "thumb, not the paper's"),
 }
 #: lambda0 (pN/nm) of the variational grid: Fig 3's 0.1 / 0.01 / 0.001 and, at kappa 42, the
 #: lambda0 equivalent to Fig 4's kappa 21 / 42 / 168 at lambda0 0.01 (0.02 / 0.01 / 0.0025).
@@ -99,6 +103,9 @@ HEADLINE = ("sig-energy-minimising-shapes", "title-snapthrough-governs", "fig6-l
 
 #: Outputs that hold both models whatever model they were run with.
 BOTH_MODELS = frozenset({"models"})
+#: Outputs that exist for the variational model only (an energy landscape needs states that
+#: are equilibria of the energy); every other output is read as the published model's.
+VARIATIONAL_ONLY = frozenset({"landscape"})
 
 
 class Missing(LookupError):
@@ -310,15 +317,17 @@ class Sources:
 
     def output(self, name: str) -> FigureData:
         """The outputs of figure ``name`` (:class:`replicate.figures.base.FigureData`): read
-        from ``cfg.out``; if missing, computed there first with the published model, the run's
-        quick flag and solver settings, and the figure's default options."""
+        from ``cfg.out``; if missing, computed there first with the figure's default model
+        (published, variational for the landscape), the run's quick flag and solver settings,
+        and the figure's default options."""
         if name in self._outputs:
             return self._outputs[name]
         spec = next(s for s in specs() if s.name == name)
         try:
             data = load(spec, self.cfg.out)
         except OutputError:
-            cfg = RunConfig(model="published", quick=self.cfg.quick, settings=self.settings,
+            cfg = RunConfig(model=spec.default_model, quick=self.cfg.quick,
+                            settings=self.settings,
                             progress=self.cfg.progress,
                             options={o.name: o.default for o in spec.options})
             run_figure(spec, cfg, self.cfg.out, command=f"replicate claims (missing {name})")
@@ -358,9 +367,10 @@ class Reader:
     def _figure(self, name: str) -> FigureData:
         data = self.src.output(name)
         made = data.meta.get("config", {}).get("model")
-        if made != "published" and name not in BOTH_MODELS:
-            raise Missing(f"data/{name}.json holds the {made} model; published readings need "
-                          "the published outputs")
+        wanted = "variational" if name in VARIATIONAL_ONLY else "published"
+        if made != wanted and name not in BOTH_MODELS:
+            raise Missing(f"data/{name}.json holds the {made} model; these readings need "
+                          f"the {wanted} outputs")
         return data
 
     def json(self, name: str, path: str, many: bool = False) -> Any:
@@ -1538,6 +1548,33 @@ def _instability(r: Reader) -> tuple[str, Judgement]:
             checks([("a fold pair with hysteresis", pair),
                     ("states are equilibria of the energy, so stability has a meaning",
                      fv <= thr)]))
+
+
+@reading("disc-hysteresis-barrier")
+def _barrier(r: Reader) -> tuple[str, Judgement]:
+    if _pub(r):
+        raise Missing("published states are not equilibria of the energy (first variation "
+                      "0.05-0.33): the model has no energy landscape to read barriers from")
+    cols = ["kappa_pN_nm", "lambda0_pN_per_nm", "barrier_dome_saddle_kBT",
+            "barrier_tube_saddle_kBT"]
+    b = r.csv("landscape", "barriers", cols, rows="every sampled lambda0, per kappa")
+    positive = bool(((b["barrier_dome_saddle_kBT"] > 0)
+                     & (b["barrier_tube_saddle_kBT"] > 0)).all())
+    towards_folds = True  # the dome barrier grows away from the low fold, the tube one shrinks
+    largest = {}
+    for kappa, g in b.groupby("kappa_pN_nm"):
+        g = g.sort_values("lambda0_pN_per_nm")
+        towards_folds &= bool((np.diff(g["barrier_dome_saddle_kBT"]) > 0).all()
+                              and (np.diff(g["barrier_tube_saddle_kBT"]) < 0).all())
+        largest[float(kappa)] = float(g[cols[2:]].to_numpy().max())
+    thr = THRESHOLDS["observable_barrier_kBT"][0]
+    value = "largest barrier " + ", ".join(f"{v:.2g} kBT at kappa {k:g}" for k, v in
+                                          sorted(largest.items(), reverse=True))
+    return value, checks([
+        ("dome and tube separated by a barrier at every sampled lambda0", positive),
+        ("each barrier vanishes towards its fold", towards_folds),
+        (f"a barrier >= {thr:g} kBT (hysteresis not washed out by thermal fluctuations)",
+         max(largest.values(), default=0.0) >= thr)])
 
 
 # ---------------------------------------------------------------- significance, methods
