@@ -105,6 +105,23 @@ def test_fold_verdict_rederived(ledger, quick_all):
     assert _verdict(ledger, "fig6-lambda0-snapthrough", "variational") == want
 
 
+def test_barrier_verdict_rederived(ledger, quick_all):
+    """disc-hysteresis-barrier (variational) from data/landscape_barriers.csv: barriers at
+    every sampled lambda0, dome barrier rising and tube barrier falling with lambda0 (each
+    vanishing at its fold), and whether any reaches 10 kBT; published has no landscape."""
+    b = quick_all.csv("landscape_barriers")
+    dome, tube = "barrier_dome_saddle_kBT", "barrier_tube_saddle_kBT"
+    lines = [g.sort_values("lambda0_pN_per_nm") for _, g in b.groupby("kappa_pN_nm")]
+    met = [bool((b[dome] > 0).all() and (b[tube] > 0).all()),
+           all(g[dome].is_monotonic_increasing and g[tube].is_monotonic_decreasing
+               for g in lines),
+           bool(b[[dome, tube]].to_numpy().max() >= 10.0)]
+    want = "reproduced" if all(met) else "partly" if 2 * sum(met) >= len(met) else \
+        "contradicted"
+    assert _verdict(ledger, "disc-hysteresis-barrier", "variational") == want
+    assert _verdict(ledger, "disc-hysteresis-barrier", "published") == "not_testable"
+
+
 def test_sidecar_counts_and_sources(quick_all, ledger):
     side = quick_all.sidecar("claims")
     assert side["counts"] == claims.counts(ledger)
