@@ -18,6 +18,7 @@ import time
 
 from replicate.figures import registry
 from replicate.figures.base import QUICK_TOL, RunConfig, run_figure
+from replicate.parallel import single_threaded_blas
 from replicate.solver import COUNTS, SolverSettings
 
 KINDS = ("cold", "warm", "trace", "pulled", "fold")
@@ -44,6 +45,7 @@ def main() -> None:
     ap.add_argument("--tol", type=float, default=None)
     ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args()
+    single_threaded_blas()  # as the `replicate` command runs
     tol = args.tol or (QUICK_TOL if args.quick else SolverSettings().tol)
     specs = [s for s in registry() if not args.names or s.name in args.names]
     load = os.getloadavg()[0]

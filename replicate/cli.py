@@ -36,6 +36,7 @@ from .figures.base import (
 )
 from .model import F_L, ParameterError, Params
 from .output import OutputError, _jsonable
+from .parallel import single_threaded_blas
 from .parameters import NAMES
 from .solver import SolveError, SolverSettings
 
@@ -375,6 +376,7 @@ def bench_cmd(repeat, tols) -> None:
 
 def main() -> None:
     """Console-script entry point."""
+    single_threaded_blas()
     np.seterr(all="ignore")
     signal.signal(signal.SIGTERM, _on_sigterm)
     cli()

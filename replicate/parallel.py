@@ -258,11 +258,23 @@ def _compute_and_store(fn: Callable[..., dict[str, Any]], task: Task, cache_dir:
     return result
 
 
+def single_threaded_blas() -> None:
+    """Limit this process's BLAS (and OpenMP) thread pools to one thread. The solver's dense
+    work is on 6x6 blocks and short vectors, where extra BLAS threads only spin: with
+    OpenBLAS's default pool `replicate fig7 --quick` used 17.9 s CPU in 15.8 s, with one
+    thread 13.8 s in 14.6 s, and parallel workers no longer compete with those threads for
+    the cores (fig8 on 2 workers: 0.92x the wall time, --quick 0.90x)."""
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(limits=1)
+
+
 def _exit_with_parent(parent: int) -> None:
-    """Worker initializer: ignore Ctrl-C (the parent decides and terminates the workers), die
-    quietly on SIGTERM, and exit when the parent process dies, whatever killed it (Linux:
-    PR_SET_PDEATHSIG; elsewhere and as a backstop: a thread that checks the parent's pid twice
-    a second)."""
+    """Worker initializer: one BLAS thread (:func:`single_threaded_blas`), ignore Ctrl-C (the
+    parent decides and terminates the workers), die quietly on SIGTERM, and exit when the
+    parent process dies, whatever killed it (Linux: PR_SET_PDEATHSIG; elsewhere and as a
+    backstop: a thread that checks the parent's pid twice a second)."""
+    single_threaded_blas()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not a handler inherited from the parent
     try:

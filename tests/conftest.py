@@ -8,6 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from replicate import Params, SolverSettings, equilibrium
+from replicate.parallel import single_threaded_blas
 
 
 @pytest.fixture(scope="session")
@@ -56,3 +57,16 @@ def quick_all(tmp_path_factory) -> QuickRun:
     res = CliRunner().invoke(cli, ["all", "--quick", "--out", str(out)])
     assert res.exit_code == 0, res.output
     return QuickRun(out, res.output)
+
+
+def pytest_configure(config) -> None:
+    """The suite's processes use one BLAS thread, as the `replicate` command does."""
+    single_threaded_blas()
+
+
+def pytest_collection_modifyitems(items) -> None:
+    """Under pytest-xdist (``--dist loadgroup``) every test that reads the quick run goes to
+    one worker, which computes it once while the other worker runs the rest."""
+    for item in items:
+        if "quick_all" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("quick_all"))

@@ -38,3 +38,11 @@ def sleeper(i: int, seconds: float) -> dict[str, Any]:
     """A generic task: sleeps, returns its number and the pid that ran it."""
     time.sleep(seconds)
     return {"i": i, "pid": os.getpid()}
+
+
+def blas_threads(i: int) -> dict[str, Any]:
+    """A task that reports the largest BLAS thread pool of the process running it."""
+    from threadpoolctl import threadpool_info
+
+    return {"i": i, "threads": max((p["num_threads"] for p in threadpool_info()
+                                    if p["user_api"] == "blas"), default=0)}

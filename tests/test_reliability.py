@@ -598,6 +598,17 @@ def _worker_pids(address: str) -> list[int]:
         return list(c.run(os.getpid).values())
 
 
+def test_local_workers_run_one_blas_thread(tmp_path):
+    """Each local worker limits its BLAS pool to one thread (extra threads only spin on the
+    solver's small blocks and compete with the other workers), whatever the parent has."""
+    from threadpoolctl import threadpool_limits
+
+    tasks = [Task(f"t{i}", (i,), f"k{i}") for i in range(2)]
+    with threadpool_limits(limits=2, user_api="blas"):
+        report = run_tasks(helpers.blas_threads, tasks, tmp_path, workers=2)
+    assert [report.results[t.name]["threads"] for t in tasks] == [1, 1]
+
+
 @pytest.mark.slow
 def test_a_killed_dask_worker_costs_nothing(tmp_path):
     """A real LocalCluster (2 worker processes); one worker is SIGKILLed mid-run: its tasks are
