@@ -692,7 +692,7 @@ CLAIMS: tuple[Claim, ...] = (
              "has no landscape). Rule: a barrier > 0 at every sampled lambda0, each barrier "
              "vanishing towards its fold, and a barrier >= 10 kBT somewhere (ledger threshold "
              "observable_barrier_kBT: what a hysteresis that thermal fluctuations do not wash "
-             "out needs). Data: at most 5.8 kBT (kappa 168), 1.3-1.4 kBT (kappa 42).",
+             "out needs).",
         source=_ISSUE14,
     ),
     Claim(
