@@ -45,7 +45,7 @@ from ..output import OutputError
 from ..parameters import columns
 from ..solver import Guess, Solution, SolveError, solve
 from . import fig5, fig6, figs1, specs
-from .base import FigureData, RunConfig, load, run_figure
+from .base import FigureData, FigureSpec, RunConfig, load, run_figure
 from .common import behaviour, jump_states, meridian, nearest
 from .shapes import SHAPE_PANELS
 from .stress import INDEPENDENCE_STATES
@@ -103,9 +103,6 @@ HEADLINE = ("sig-energy-minimising-shapes", "title-snapthrough-governs", "fig6-l
 
 #: Outputs that hold both models whatever model they were run with.
 BOTH_MODELS = frozenset({"models"})
-#: Outputs that exist for the variational model only (an energy landscape needs states that
-#: are equilibria of the energy); every other output is read as the published model's.
-VARIATIONAL_ONLY = frozenset({"landscape"})
 
 
 class Missing(LookupError):
@@ -288,6 +285,11 @@ def evidence_exists(out: str | Path, entry: str) -> str:
 # ================================================================ sources and accessors
 
 
+def _spec(name: str) -> FigureSpec:
+    """The figure spec named ``name``: its outputs are read as made with its default model."""
+    return next(s for s in specs() if s.name == name)
+
+
 @dataclass
 class Sources:
     """The figure outputs under ``cfg.out`` (read, or recomputed into it when missing) and the
@@ -322,7 +324,7 @@ class Sources:
         and the figure's default options."""
         if name in self._outputs:
             return self._outputs[name]
-        spec = next(s for s in specs() if s.name == name)
+        spec = _spec(name)
         try:
             data = load(spec, self.cfg.out)
         except OutputError:
@@ -367,7 +369,7 @@ class Reader:
     def _figure(self, name: str) -> FigureData:
         data = self.src.output(name)
         made = data.meta.get("config", {}).get("model")
-        wanted = "variational" if name in VARIATIONAL_ONLY else "published"
+        wanted = _spec(name).default_model  # landscape: variational; paper figures: published
         if made != wanted and name not in BOTH_MODELS:
             raise Missing(f"data/{name}.json holds the {made} model; these readings need "
                           f"the {wanted} outputs")
