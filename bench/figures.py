@@ -16,9 +16,9 @@ import os
 import tempfile
 import time
 
-from replicate.figures import registry
-from replicate.figures.base import QUICK_TOL, RunConfig, run_figure
 from replicate.parallel import single_threaded_blas
+from replicate.pipeline import QUICK_TOL, RunConfig, run_figure
+from replicate.registry import registry
 from replicate.solver import COUNTS, SolverSettings
 
 KINDS = ("cold", "warm", "trace", "pulled", "fold")

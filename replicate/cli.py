@@ -1,6 +1,6 @@
 """Command-line interface: thin wrappers that parse, call the library and report.
 
-Every command that writes outputs is a :class:`~replicate.figures.base.FigureSpec` turned into a
+Every command that writes outputs is a :class:`~replicate.pipeline.FigureSpec` turned into a
 click command here. Errors are one line on stderr: bad input or an unusable output folder exits
 with status 2, a failed solve or an incomplete computation with status 1; Ctrl-C exits with 130
 and SIGTERM with 143 after the same clean-up (workers stopped, nothing half-written). A
@@ -24,7 +24,11 @@ import click
 import numpy as np
 
 from . import __version__, output, progress
-from .figures.base import (
+from .model import F_L, ParameterError, Params
+from .output import OutputError, _jsonable
+from .parallel import single_threaded_blas
+from .parameters import NAMES
+from .pipeline import (
     QUICK_TOL,
     FigureError,
     FigureSpec,
@@ -34,10 +38,6 @@ from .figures.base import (
     replot,
     run_figure,
 )
-from .model import F_L, ParameterError, Params
-from .output import OutputError, _jsonable
-from .parallel import single_threaded_blas
-from .parameters import NAMES
 from .solver import SolveError, SolverSettings
 
 #: The tolerances the accuracy study covers (replicate accuracy): results outside mean nothing.
@@ -104,7 +104,7 @@ class SpecGroup(OneLineErrors):
 
     def _spec_commands(self) -> dict[str, click.Command]:
         if not hasattr(self, "_commands_of_specs"):
-            from .figures import specs
+            from .registry import specs
 
             cmds = {}
             for spec in specs():
@@ -327,7 +327,7 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
 def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
     """Every figure in order (in a terminal: which one of how many, and what it is doing),
     then a table of run times."""
-    from .figures import registry
+    from .registry import registry
 
     specs = registry()
     output.prepare(out)  # an unusable --out fails here, before the first progress line

@@ -4,8 +4,8 @@ import pandas as pd
 import pytest
 
 from replicate import equilibrium, output
-from replicate.figures import accuracy
-from replicate.figures.accuracy import QUANTITIES, Reference
+from replicate.commands import accuracy
+from replicate.commands.accuracy import QUANTITIES, Reference
 from replicate.solver import SolverSettings
 
 TOLS = (1e-3, 1e-4, 1e-5)

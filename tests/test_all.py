@@ -9,8 +9,8 @@ from click.testing import CliRunner
 
 from replicate import output, solver
 from replicate.cli import cli
-from replicate.figures import registry
-from replicate.figures.base import load
+from replicate.pipeline import load
+from replicate.registry import registry
 
 
 def test_every_figure_writes_csv_png_and_sidecar(quick_all):

@@ -91,7 +91,7 @@ def test_crosscheck_command_without_auto(monkeypatch, tmp_path):
     from click.testing import CliRunner
 
     from replicate.cli import cli
-    from replicate.figures import crosscheck
+    from replicate.commands import crosscheck
 
     monkeypatch.setattr(crosscheck, "auto_unavailable", lambda: "gfortran not found")
     res = CliRunner().invoke(cli, ["crosscheck", "--out", str(tmp_path)])

@@ -9,11 +9,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from replicate import ledger as claims
 from replicate.claims_catalog import CLAIMS
-from replicate.figures import ledger as claims
-from replicate.figures.base import RunConfig, holding
-from replicate.figures.claims import write_readme
+from replicate.commands.claims import write_readme
 from replicate.output import read_csv_text
+from replicate.pipeline import RunConfig, holding
 from replicate.solver import SolverSettings
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -15,8 +15,8 @@ from click.testing import CliRunner
 from replicate import membrane, output
 from replicate.cli import cli
 from replicate.figures import fig8
-from replicate.figures.base import QUICK_TOL
 from replicate.parallel import run_tasks
+from replicate.pipeline import QUICK_TOL
 from replicate.solver import SolverSettings
 
 QUICK = SolverSettings(tol=QUICK_TOL)

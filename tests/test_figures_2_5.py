@@ -14,10 +14,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate.figures import common, registry
-from replicate.figures.base import QUICK_TOL, load
+from replicate.figures import common
 from replicate.figures.common import sweep
 from replicate.model import Params
+from replicate.pipeline import QUICK_TOL, load
+from replicate.registry import registry
 from replicate.solver import SolverSettings
 
 #: rtol per quantity, from tol 1e-3 vs tol 1e-5 on the quick sweeps (see the module docstring).

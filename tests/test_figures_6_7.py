@@ -23,12 +23,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate.figures import common, fig6, fig7, figs1, registry
-from replicate.figures.base import load
+from replicate.figures import common, fig6, fig7, figs1
 from replicate.figures.common import behaviour, jump, start_guess, sweep
 from replicate.membrane import curve as analyse_curve
 from replicate.model import Params
 from replicate.parameters import parameter
+from replicate.pipeline import load
+from replicate.registry import registry
 from replicate.solver import SolverSettings
 
 RTOL_TIGHT = 2e-5

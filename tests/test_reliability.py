@@ -27,8 +27,8 @@ from click.testing import CliRunner
 
 from replicate import Params, SolverSettings, output, solve
 from replicate.cli import cli
-from replicate.figures import fig8, specs
-from replicate.figures import solve as solve_fig
+from replicate.commands import solve as solve_fig
+from replicate.figures import fig8
 from replicate.model import ParameterError
 from replicate.parallel import (
     ParallelError,
@@ -40,6 +40,7 @@ from replicate.parallel import (
     run_tasks,
     store,
 )
+from replicate.registry import specs
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
@@ -111,7 +112,7 @@ def test_a_second_run_into_the_same_out_fails_at_once_with_one_line(tmp_path):
     """Two `replicate solve` runs (kappa 42 and 42.5) into one --out: the second fails in one
     line, at once, while the first holds the folder; the first's set is whole."""
     marker = tmp_path / "solving"
-    slow = ("import time\nimport replicate.figures.solve as s\n_eq = s.equilibrium\n"
+    slow = ("import time\nimport replicate.commands.solve as s\n_eq = s.equilibrium\n"
             f"def eq(*a, **k):\n    open({str(marker)!r}, 'w').close()\n    time.sleep(2)\n"
             "    return _eq(*a, **k)\ns.equilibrium = eq\n")
     out = tmp_path / "out"
@@ -225,7 +226,7 @@ def stopped_curve():
 
 def test_continue_that_stops_short_fails_unless_allow_partial(stopped_curve, tmp_path,
                                                               monkeypatch):
-    monkeypatch.setattr("replicate.figures.curve.membrane.curve",
+    monkeypatch.setattr("replicate.commands.continue_.membrane.curve",
                         lambda *a, **k: stopped_curve)
     args = ["continue", "--from", "0.05", "--to", "0.1", "--no-stability", *QUICK,
             "--out", str(tmp_path)]
@@ -344,7 +345,7 @@ def test_the_cache_key_covers_the_numerical_modules_and_resolutions_do_not_colli
                    "continuation/trace.py", "continuation/sweep.py", "figures/common.py",
                    "figures/fig8.py"):
         assert module in names
-    from replicate.figures.base import RunConfig
+    from replicate.pipeline import RunConfig
 
     def folder(**kw) -> Path:
         opts = {"resolution": kw.pop("n", 5)}
@@ -357,7 +358,7 @@ def test_the_cache_key_covers_the_numerical_modules_and_resolutions_do_not_colli
 def _fill_cache(out: Path, n: int) -> None:
     """Cache the boundary and every line of the three planes at resolution ``n`` (tol 1e-3)
     with stand-ins."""
-    from replicate.figures.base import RunConfig
+    from replicate.pipeline import RunConfig
 
     settings = SolverSettings(tol=1e-3)
     cache = fig8._cache_dir(RunConfig(options={"resolution": n}, out=out, settings=settings))

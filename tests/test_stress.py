@@ -5,7 +5,7 @@ import math
 import pytest
 
 from replicate import Params, SolveError, SolverSettings, equilibrium, solve
-from replicate.figures import stress
+from replicate.commands import stress
 from replicate.solver import TimeLimit, verify
 
 QUICK = SolverSettings(tol=1e-3, max_nodes=10000, max_seconds=20.0)

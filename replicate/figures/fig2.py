@@ -16,8 +16,8 @@ import pandas as pd
 from .. import output
 from ..membrane import equilibrium
 from ..model import Params, coat_profiles
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 BASE = dict(kappa=42.0, lambda0=0.01, d0=0.015, coat_area=37700.0)
 

@@ -27,8 +27,8 @@ from .. import output
 from ..continuation import SweepPoint
 from ..model import Params
 from ..parameters import columns
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 KAPPAS = (42.0, 168.0)
 D0S = (0.010, 0.0125, 0.015, 0.0175, 0.020)

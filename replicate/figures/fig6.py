@@ -24,8 +24,8 @@ import numpy as np
 
 from ..model import Params
 from ..parameters import parameter
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 COAT, D0 = 37700.0, 0.015
 LAMBDA_RANGE = (0.001, 0.1)  # pN/nm

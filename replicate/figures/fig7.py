@@ -28,8 +28,8 @@ import numpy as np
 from .. import membrane
 from ..model import Params
 from ..parameters import parameter
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 KAPPA, LAMBDA0 = 42.0, 0.01
 D0_RANGE = (0.010, 0.020)  # 1/nm, Table 2

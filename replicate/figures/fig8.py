@@ -74,9 +74,9 @@ from ..parallel import (
     task_key,
 )
 from ..parameters import NAMES, columns, parameter
+from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 from ..solver import Solution, SolveError, SolverSettings
 from . import common
-from .base import FigureData, FigureError, FigureSpec, Option, RunConfig
 
 #: Bump when the line computation or its record changes in a way the core-source digest does
 #: not see (6: folds from fold continuation, no traces).

@@ -18,8 +18,8 @@ import numpy as np
 from .. import membrane, output
 from ..model import Params
 from ..parameters import parameter
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 KAPPA, D0 = 168.0, 0.017
 COATS, QUICK_COATS = (37700.0, 62832.0), (37700.0,)

@@ -23,8 +23,8 @@ import numpy as np
 from .. import output
 from ..energy import max_relative_first_variation
 from ..model import F_L, Params
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 from .fig6 import LAMBDA0_BRACKET
 
 COAT, D0 = 37700.0, 0.015

@@ -15,8 +15,8 @@ import pandas as pd
 from .. import output
 from ..model import Params
 from ..parameters import NAMES, columns, parameter
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from . import common
-from .base import FigureData, FigureSpec, RunConfig
 
 #: Panels (a-c) vary D0 at coat 37,700 nm^2; panels (d-f) vary the coat area at D0 0.015.
 SHAPE_PANELS: tuple[tuple[str, float, float], ...] = (

@@ -12,9 +12,9 @@ for the ``published`` model, the warning that its -L(0) is not the axial force).
 from __future__ import annotations
 
 from .. import output
+from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
 from ..pulling import pull
 from ..solver import EDGES
-from .base import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
 
 #: Default largest tip height (nm): well past the dome at the default parameters (l ~ 110 nm).
 L_MAX_NM = 500.0

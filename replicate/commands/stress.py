@@ -19,8 +19,8 @@ import pandas as pd
 from .. import progress
 from ..membrane import equilibrium
 from ..model import ParameterError, Params
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..solver import OPTIONAL_DERIVED, Solution, SolveError, SolverSettings, verify
-from .base import FigureData, FigureSpec, RunConfig
 
 BASE = Params()  # kappa 42 pN nm, lambda0 0.01 pN/nm, D0 0.015 1/nm, coat 37,700 nm^2
 

@@ -19,10 +19,10 @@ from typing import Any
 
 import pandas as pd
 
-from .. import output, progress
-from ..model import ModelVariant, Params
-from ..parameters import NAMES, parameter
-from ..solver import OPTIONAL_DERIVED, SolverSettings
+from . import output, progress
+from .model import ModelVariant, Params
+from .parameters import NAMES, parameter
+from .solver import OPTIONAL_DERIVED, SolverSettings
 
 #: Looser tolerance of ``--quick`` runs (fewer points as well; each figure says which).
 QUICK_TOL = 1e-3

@@ -22,10 +22,11 @@ import numpy as np
 import pandas as pd
 
 from .. import output
+from ..figures.common import ticks
 from ..foldcurve import fold_curve
 from ..model import ParameterError
 from ..parameters import NAMES, Parameter, parameter
-from .base import (
+from ..pipeline import (
     FigureData,
     FigureSpec,
     Option,
@@ -33,7 +34,6 @@ from .base import (
     physics_options,
     physics_params,
 )
-from .common import ticks
 
 
 def checked_range(name: str, lo: float | None, hi: float | None, flags: str

@@ -32,7 +32,7 @@ from .. import output
 from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
 from ..model import Params
 from ..parameters import parameter
-from .base import FigureData, FigureError, FigureSpec, Option, RunConfig
+from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 from .folds import checked_range
 
 #: The agreement the issue asks for: every fold within this relative difference.

@@ -1,7 +1,7 @@
 """``replicate claims``: the replication ledger, one row per claim of the paper.
 
 Every claim of :mod:`replicate.claims_catalog` is judged for the ``published`` and the
-``variational`` model by the rules of :mod:`replicate.figures.ledger` (one rule per kind of check).
+``variational`` model by the rules of :mod:`replicate.ledger` (one rule per kind of check).
 Published values come from the figure outputs under ``--out`` (each read back with its digests;
 a missing one is computed into ``--out`` first with the same settings, and the sidecar says
 which were read and which recomputed); variational values from ``data/models.*`` and from
@@ -16,16 +16,15 @@ published_value, variational_value, verdict_published, verdict_variational, evid
 domain-size study). Sidecar: the counts per verdict and model, what was read or recomputed,
 the targeted computations' results and times, the rules' thresholds. Figure: the verdicts on
 one page. ``--readme`` rewrites the findings section of ``README.md`` in ``--out`` from the
-ledger as written (:func:`replicate.figures.ledger.readme_section`).
+ledger as written (:func:`replicate.ledger.readme_section`).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .. import output
-from . import ledger
-from .base import FigureData, FigureError, FigureSpec, Option, RunConfig
+from .. import ledger, output
+from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 
 COLORS = {ledger.REPRODUCED: "#4daf4a", ledger.PARTLY: "#ffcc33",
           ledger.CONTRADICTED: "#e41a1c", ledger.NOT_TESTABLE: "#bbbbbb"}

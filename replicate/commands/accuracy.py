@@ -20,8 +20,8 @@ import pandas as pd
 from .. import progress
 from ..membrane import equilibrium, natural_sweep
 from ..model import Params
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..solver import Solution, SolveError, SolverSettings, solve, verify
-from .base import FigureData, FigureSpec, RunConfig
 
 #: Reference states. "fold": kappa 168, D0 0.017 has a fold pair at lambda0 ~ 0.04344 and
 #: ~ 0.04425 pN/nm (tip-height trace at tol 1e-4); 0.0445 is just above both, on the only branch.

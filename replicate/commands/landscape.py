@@ -28,6 +28,7 @@ from matplotlib.ticker import MaxNLocator
 from .. import membrane, output, progress
 from ..continuation import CurveAnalysis
 from ..model import Params
+from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..pulling import (
     KBT_PN_NM,
     PUBLISHED_WARNING,
@@ -41,7 +42,6 @@ from ..pulling import (
     trace_pulled,
 )
 from ..solver import SolveError, SolverSettings
-from .base import FigureData, FigureSpec, RunConfig
 
 COAT = 37700.0  # nm^2
 D0 = {"variational": 0.015, "published": 0.017}  # 1/nm

@@ -12,9 +12,10 @@ so on stderr.
 from __future__ import annotations
 
 from .. import membrane, output
+from ..figures.common import curve_summary, curve_table
 from ..model import ParameterError
 from ..parameters import NAMES, parameter
-from .base import (
+from ..pipeline import (
     FigureData,
     FigureError,
     FigureSpec,
@@ -23,7 +24,6 @@ from .base import (
     physics_options,
     physics_params,
 )
-from .common import curve_summary, curve_table
 
 
 def value_range(cfg: RunConfig) -> tuple[str, float, float]:

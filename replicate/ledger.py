@@ -35,24 +35,25 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from .. import membrane
-from ..claims_catalog import CLAIMS, Claim, by_id
-from ..continuation import SweepPoint
-from ..foldcurve import FoldCurve, find_cusp, fold_curve
-from ..membrane import equilibrium
-from ..model import LAM, ModelVariant, ParameterError, Params, R, coat_profiles
-from ..output import OutputError
-from ..parameters import columns
-from ..solver import Guess, Solution, SolveError, solve
-from . import fig5, fig6, figs1, specs
-from .base import FigureData, FigureSpec, RunConfig, load, run_figure
-from .common import behaviour, jump_states, meridian, nearest
-from .shapes import SHAPE_PANELS
-from .stress import INDEPENDENCE_STATES
+from . import membrane
+from .claims_catalog import CLAIMS, Claim, by_id
+from .commands.stress import INDEPENDENCE_STATES
+from .continuation import SweepPoint
+from .figures import fig5, fig6, figs1
+from .figures.common import behaviour, jump_states, meridian, nearest
+from .figures.shapes import SHAPE_PANELS
+from .foldcurve import FoldCurve, find_cusp, fold_curve
+from .membrane import equilibrium
+from .model import LAM, ModelVariant, ParameterError, Params, R, coat_profiles
+from .output import OutputError
+from .parameters import columns
+from .pipeline import FigureData, FigureSpec, RunConfig, load, run_figure
+from .registry import specs
+from .solver import Guess, Solution, SolveError, solve
 
 if TYPE_CHECKING:
-    from ..continuation import CurveAnalysis
-    from ..solver import SolverSettings
+    from .continuation import CurveAnalysis
+    from .solver import SolverSettings
 
 REPRODUCED, PARTLY, CONTRADICTED, NOT_TESTABLE = (
     "reproduced", "partly", "contradicted", "not_testable")
@@ -318,7 +319,7 @@ class Sources:
         return self.cfg.settings
 
     def output(self, name: str) -> FigureData:
-        """The outputs of figure ``name`` (:class:`replicate.figures.base.FigureData`): read
+        """The outputs of figure ``name`` (:class:`replicate.pipeline.FigureData`): read
         from ``cfg.out``; if missing, computed there first with the figure's default model
         (published, variational for the landscape), the run's quick flag and solver settings,
         and the figure's default options."""
@@ -641,7 +642,7 @@ def larger_domain_guess(sol: Solution, domain_area: float) -> Guess:
 
 def domain_study(src: Sources) -> pd.DataFrame:
     """Tube length against the domain size for both models: the states of the stress
-    command's independence check (:data:`replicate.figures.stress.INDEPENDENCE_STATES`: a dome,
+    command's independence check (:data:`replicate.commands.stress.INDEPENDENCE_STATES`: a dome,
     a tube, a stiff low-tension tube) at their domain (1e6 nm^2) and twice it. Published: a
     cold solve; variational: warm from the published state (these states are unique, far from
     either model's folds); the doubled domain warm from the state on the smaller one
@@ -1667,7 +1668,7 @@ def readme_section(table: pd.DataFrame) -> str:
              "do not edit by hand -->", "",
              f"The ledger (`replicate claims`, `data/claims.csv`) judges the {len(table)} claims "
              "of `replicate/claims_catalog.py` for each model, by one rule per kind "
-             "(`replicate/figures/ledger.py`).", "",
+             "(`replicate/ledger.py`).", "",
              "| model | " + " | ".join(VERDICTS) + " |", "|---|" + "---|" * len(VERDICTS)]
     lines += [f"| `{m}` | " + " | ".join(str(n[m][v]) for v in VERDICTS) + " |" for m in MODELS]
     lines += ["", "Headline findings (the claims whose verdicts most change the paper's "

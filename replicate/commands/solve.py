@@ -11,8 +11,8 @@ import pandas as pd
 from .. import output
 from ..membrane import equilibrium
 from ..model import coat_profiles, curvatures
+from ..pipeline import FigureData, FigureSpec, RunConfig, physics_options, physics_params
 from ..solver import Solution
-from .base import FigureData, FigureSpec, RunConfig, physics_options, physics_params
 
 
 def shape_table(sol: Solution) -> pd.DataFrame:
