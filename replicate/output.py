@@ -1,5 +1,5 @@
 """Output machinery shared by every command: the output folder, one consistent set of files per
-command, CSV + JSON sidecar, reading them back, and the plot style.
+command, CSV + JSON sidecar and reading them back (the plot style: :mod:`replicate.drawing`).
 
 Layout under an output root ``DIR`` (default: the current directory):
 ``DIR/data/<name>.csv`` (and ``DIR/data/<name>_<key>.csv`` for further tables),
@@ -39,19 +39,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-
-STYLE = {
-    "figure.dpi": 110,
-    "savefig.dpi": 150,
-    "font.size": 9,
-    "axes.titlesize": 9,
-    "axes.labelsize": 9,
-    "legend.fontsize": 7,
-    "legend.frameon": False,
-    "axes.spines.top": False,
-    "axes.spines.right": False,
-    "lines.linewidth": 1.4,
-}
 
 
 class OutputError(RuntimeError):
@@ -400,55 +387,26 @@ def load(name: str, out: str | Path = ".") -> Loaded:
         if key in digests and sha256(data) != digests[key]:
             raise OutputError(f"{path} does not match its sidecar {side} (another run?)")
         if key.startswith("csv"):
-            tables[key[4:]] = pd.read_csv(io.BytesIO(data), keep_default_na=False,
-                                          na_values=[""])
+            tables[key[4:]] = read_csv_text(data.decode())
     return Loaded(record, tables)
 
 
 def read_csv_text(text: str) -> pd.DataFrame:
-    """A table from CSV text as :func:`load` reads it (empty cells are missing values)."""
-    return pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
-
-
-# ---------------------------------------------------------------- plotting
+    """A table from CSV text, as every reader of the outputs gets it: empty cells are missing
+    values, and a column of True / False cells is boolean (pandas' nullable ``boolean`` where
+    some cells are empty: a flag that does not apply to the row), never strings."""
+    df = pd.read_csv(io.StringIO(text), keep_default_na=False, na_values=[""])
+    for name in df.columns:
+        present = df[name].dropna()
+        if df[name].dtype == "object" and len(present) and \
+                all(isinstance(v, (bool, np.bool_)) for v in present):
+            df[name] = df[name].astype("boolean")
+    return df
 
 
 def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] | None = None):
-    """A figure in the project style with panels labelled a, b, c, ... row by row."""
-    import matplotlib
+    """:func:`replicate.drawing.figure` under its former name, for ``commands/claims.py`` (issue
+    #20's file) until it calls the drawing package itself."""
+    from .drawing import figure as styled_figure
 
-    matplotlib.use("Agg")  # no screen here or in CI
-    import matplotlib.pyplot as plt
-
-    plt.rcParams.update(STYLE)
-    size = size or (3.2 * ncols, 2.7 * nrows)
-    fig, axes = plt.subplots(nrows, ncols, figsize=size, squeeze=False, constrained_layout=True)
-    for i, ax in enumerate(axes.flat):
-        ax.set_title(f"({chr(ord('a') + i)})", loc="left", fontweight="bold")
-    return fig, axes
-
-
-def draw_shape(ax, r_nm: np.ndarray, z_nm: np.ndarray, **kwargs) -> None:
-    """The axisymmetric meridian in the r-z plane, mirrored about the axis, equal aspect."""
-    (line,) = ax.plot(r_nm, z_nm, **kwargs)
-    kwargs.pop("label", None)
-    kwargs["color"] = line.get_color()
-    ax.plot(-r_nm, z_nm, **kwargs)
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("r (nm)")
-    ax.set_ylabel("z (nm)")
-
-
-def draw_curve(ax, x: np.ndarray, y: np.ndarray, stable: np.ndarray, **kwargs) -> None:
-    """A traced solution curve: stable stretches solid, unstable ones dashed, one colour."""
-    stable = np.asarray(stable, dtype=bool)
-    color = kwargs.pop("color", None)
-    label = kwargs.pop("label", None)
-    start = 0
-    for end in range(1, len(x) + 1):
-        if end == len(x) or stable[end] != stable[start]:
-            stop = min(end + 1, len(x))  # overlap one point so the pieces join
-            (line,) = ax.plot(x[start:stop], y[start:stop], color=color,
-                              linestyle="-" if stable[start] else "--", label=label, **kwargs)
-            color, label = line.get_color(), None
-            start = end
+    return styled_figure(nrows, ncols, size)

@@ -211,11 +211,11 @@ MESH_COLORS = {250: "tab:blue", 400: "k", 1000: "tab:orange", 4000: "tab:green",
 
 def plot(data: FigureData):
     """Error against run time, log-log: rows = states, columns = quantities, a line per mesh."""
-    from .. import output
+    from .. import drawing
 
     table = data.table
     states = list(dict.fromkeys(table["state"]))
-    fig, axes = output.figure(len(states), len(QUANTITIES), (3.3 * len(QUANTITIES),
+    fig, axes = drawing.figure(len(states), len(QUANTITIES), (3.3 * len(QUANTITIES),
                                                             2.6 * len(states)))
     for i, st in enumerate(states):
         sub = table[(table["state"] == st) & (table["converged"])]

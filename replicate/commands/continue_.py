@@ -11,7 +11,7 @@ so on stderr.
 
 from __future__ import annotations
 
-from .. import membrane, output
+from .. import drawing, membrane, output
 from ..figures.common import curve_summary, curve_table
 from ..model import ParameterError
 from ..parameters import NAMES, parameter
@@ -70,11 +70,11 @@ def plot(data: FigureData):
     """Length and E/kappa against the parameter: stable solid, unstable dashed, folds marked."""
     df, result = data.table, data.meta["result"]
     q = parameter(result["param"])
-    fig, axes = output.figure(1, 2, (7.0, 2.9))
+    fig, axes = drawing.figure(1, 2, (7.0, 2.9))
     folds = df[df["branch"] == "fold"]
     for ax, ycol, label in ((axes[0, 0], "length_nm", "tube length l (nm)"),
                             (axes[0, 1], "energy_over_kappa", "bending energy E/kappa")):
-        output.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
+        drawing.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
                           df["stable"].astype(bool).to_numpy(), color="k",
                           label="traced curve (dashed: unstable)")
         if not folds.empty:

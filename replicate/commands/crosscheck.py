@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
 from ..model import Params
 from ..parameters import parameter
@@ -114,7 +114,7 @@ def table_text(df: pd.DataFrame) -> str:
 def plot(data: FigureData):
     """The comparison as a table figure."""
     df = data.table
-    fig, axes = output.figure(1, 1, (6.5, 0.4 + 0.15 * (len(df) + 2)))
+    fig, axes = drawing.figure(1, 1, (6.5, 0.4 + 0.15 * (len(df) + 2)))
     ax = axes[0, 0]
     ax.axis("off")
     ax.set_title("", loc="left")

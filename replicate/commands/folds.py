@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..figures.common import ticks
 from ..foldcurve import fold_curve
 from ..model import ParameterError
@@ -71,7 +71,7 @@ def plot(data: FigureData):
     (b) the tip height along each fold against p2."""
     df, r = data.table, data.meta["result"]
     q1, q2 = parameter(r["p1"]), parameter(r["p2"])
-    fig, axes = output.figure(1, 2, (7.0, 3.0))
+    fig, axes = drawing.figure(1, 2, (7.0, 3.0))
     plane, height = axes[0, 0], axes[0, 1]
     if df.empty:
         for ax in (plane, height):

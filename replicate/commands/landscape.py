@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import MaxNLocator
 
-from .. import membrane, output, progress
+from .. import drawing, membrane, progress
 from ..continuation import CurveAnalysis
 from ..model import Params
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -272,7 +272,7 @@ def plot(data: FigureData):
     barriers, bare = data.extra["barriers"], data.extra["bare"]
     cond = data.meta["conditions"]
     k_big, k_small = cond["kappa_pN_nm"]
-    fig, axes = output.figure(2, 2, (9.0, 7.0))
+    fig, axes = drawing.figure(2, 2, (9.0, 7.0))
     (ax_f, ax_g), (ax_b, ax_d) = axes
     marks = {"dome": "o", "saddle": "x", "tube": "s", "minimum": "o", "maximum": "x"}
     if not t.empty:

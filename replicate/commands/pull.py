@@ -11,7 +11,7 @@ for the ``published`` model, the warning that its -L(0) is not the axial force).
 
 from __future__ import annotations
 
-from .. import output
+from .. import drawing
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
 from ..pulling import pull
 from ..solver import EDGES
@@ -33,7 +33,7 @@ def compute(cfg: RunConfig) -> FigureData:
 def plot(data: FigureData):
     """f(l) with the peak, the free states and the Derenyi plateau; the landscape in kBT."""
     t, r, p = data.table, data.meta["result"], data.meta["parameters"]
-    fig, axes = output.figure(1, 2, (7.5, 3.0))
+    fig, axes = drawing.figure(1, 2, (7.5, 3.0))
     ax_f, ax_g = axes[0]
     ax_f.plot(t["length_nm"], t["force_pN"], color="k", label="f(l)")
     ax_f.axhline(r["plateau_pN"], color="C0", ls=":", label=r"$2\pi\sqrt{2\kappa\lambda_0}$")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .. import output
+from .. import drawing, output
 from ..membrane import equilibrium
 from ..model import coat_profiles, curvatures
 from ..pipeline import FigureData, FigureSpec, RunConfig, physics_options, physics_params
@@ -45,8 +45,8 @@ def compute(cfg: RunConfig) -> FigureData:
 def plot(data: FigureData):
     p, r = data.meta["parameters"], data.meta["result"]
     t = data.table
-    fig, axes = output.figure(1, 1, (4.0, 4.0))
-    output.draw_shape(axes[0, 0], t["r_nm"].to_numpy(), t["z_nm"].to_numpy(), color="k")
+    fig, axes = drawing.figure(1, 1, (4.0, 4.0))
+    drawing.draw_shape(axes[0, 0], t["r_nm"].to_numpy(), t["z_nm"].to_numpy(), color="k")
     axes[0, 0].set_title(
         f"kappa={p['kappa']:g} pN nm, lambda0={p['lambda0']:g} pN/nm, D0={p['d0']:g} 1/nm, "
         f"coat={p['coat_area']:g} nm$^2$ ({p['model']})\n"

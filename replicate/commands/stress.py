@@ -180,12 +180,12 @@ def plot(data: FigureData):
     labelled with the run time (s)."""
     from matplotlib.patches import Patch
 
-    from .. import output
+    from .. import drawing
 
     table = data.table
     groups = list(dict.fromkeys(table["group"]))
     width = max(int((table["group"] == g).sum()) for g in groups)
-    fig, axes = output.figure(1, 1, (1.25 * width + 1.8, 0.55 * len(groups) + 1.2))
+    fig, axes = drawing.figure(1, 1, (1.25 * width + 1.8, 0.55 * len(groups) + 1.2))
     ax = axes[0, 0]
     for i, g in enumerate(groups):
         sub = table[table["group"] == g].reset_index(drop=True)

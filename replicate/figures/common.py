@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from .. import membrane, output, progress
+from .. import drawing, membrane, progress
 from ..continuation import CurveAnalysis, SweepPoint, segment_at
 from ..membrane import equilibrium
 from ..model import LAM, Params, R, Z
@@ -643,7 +643,7 @@ def transition_figure(data, rows: Sequence[tuple[str, str, str]], log_x: bool, t
     panels and, after ``title``, the stability rule. ``rows``: (shapes panel, its title,
     curve panel)."""
     t, shapes = data.table, data.extra["shapes"]
-    fig, axes = output.figure(len(rows), 3, (11.0, 3.9 * len(rows)))
+    fig, axes = drawing.figure(len(rows), 3, (11.0, 3.9 * len(rows)))
     drawn: set[str] = set()
     for ax, (shape_key, shape_title, key) in zip(axes, rows, strict=True):
         shapes_panel(ax[0], shapes, shape_key, shape_title)
@@ -704,7 +704,7 @@ def shapes_panel(ax, shapes: pd.DataFrame, panel: str, title: str, half_width: f
     for role, g in sub.groupby("role", sort=False):
         q = parameter(str(g["swept"].iloc[0]))
         text = f"{role}: {q.legend(float(g[q.column].iloc[0]))}"
-        output.draw_shape(ax, g["r_nm"].to_numpy(), g["z_nm"].to_numpy(),
+        drawing.draw_shape(ax, g["r_nm"].to_numpy(), g["z_nm"].to_numpy(),
                           ls="--" if role == "before" else "-",
                           color="C3" if role == "before" else "C0",
                           label=f"{text}, l = {float(g['length_nm'].iloc[0]):.0f} nm")
@@ -726,7 +726,7 @@ def shape_panel(ax, curves: list[tuple[str, pd.DataFrame]], domain_r_nm: float,
 
     inset = ax.inset_axes([0.64, 0.70, 0.35, 0.28])
     for label, df in curves:
-        output.draw_shape(ax, df["r_nm"].to_numpy(), df["z_nm"].to_numpy(), label=label)
+        drawing.draw_shape(ax, df["r_nm"].to_numpy(), df["z_nm"].to_numpy(), label=label)
         color = ax.lines[-1].get_color()
         for sign in (1, -1):
             inset.plot(sign * df["r_nm"], df["z_nm"], lw=0.6, color=color)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..membrane import equilibrium
 from ..model import Params, coat_profiles
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -74,7 +74,7 @@ def plot(data: FigureData):
     df = data.table
     flat = df[df["state"] == "flat"]
     solved = df[df["state"] == "solved"]
-    fig, axes = output.figure(1, 3, (10.0, 3.3))
+    fig, axes = drawing.figure(1, 3, (10.0, 3.3))
     ax = axes[0, 0]
     coat = _coat_mask(flat)
     cap = (flat["D0_per_nm"] < 0.5 * flat["D0_per_nm"].max()).to_numpy() & coat
@@ -108,10 +108,10 @@ def plot(data: FigureData):
     ax.legend(loc="upper right")
 
     ax = axes[0, 2]
-    output.draw_shape(ax, solved["r_nm"].to_numpy(), solved["z_nm"].to_numpy(), color="0.6",
+    drawing.draw_shape(ax, solved["r_nm"].to_numpy(), solved["z_nm"].to_numpy(), color="0.6",
                       label="membrane")
     on = _coat_mask(solved)
-    output.draw_shape(ax, solved["r_nm"].to_numpy()[on], solved["z_nm"].to_numpy()[on],
+    drawing.draw_shape(ax, solved["r_nm"].to_numpy()[on], solved["z_nm"].to_numpy()[on],
                       color="tab:orange", lw=2.5, label="coat")
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlim(-common.VIEW_HALF_WIDTH_NM, common.VIEW_HALF_WIDTH_NM)

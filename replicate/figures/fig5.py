@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import NullFormatter, ScalarFormatter
 
-from .. import output
+from .. import drawing
 from ..continuation import SweepPoint
 from ..model import Params
 from ..parameters import columns
@@ -181,7 +181,7 @@ def _findings(table: pd.DataFrame) -> dict:
 
 def plot(data: FigureData):
     df = data.table
-    fig, axes = output.figure(2, 2, (10.0, 7.6))
+    fig, axes = drawing.figure(2, 2, (10.0, 7.6))
     df = df[df["converged"].astype(bool)]
     a = df[df["panel"] == "a"]
     _radius_panel(axes[0, 0], a)

@@ -59,7 +59,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .. import membrane, output
+from .. import drawing, membrane, output
 from ..continuation import Fold, known_folds
 from ..foldcurve import fold_curve, folds_on
 from ..model import ParameterError, Params
@@ -670,7 +670,7 @@ def plot(data: FigureData):
 
     table, folds, failed = data.table, data.extra["folds"], data.extra["failed"]
     curves = data.extra["foldcurves"]
-    fig, axes = output.figure(3, 3, (10.8, 9.4))
+    fig, axes = drawing.figure(3, 3, (10.8, 9.4))
     ps = planes()
     for row, plane in enumerate(ps):
         xc, yc = parameter(plane.x).column, parameter(plane.y).column

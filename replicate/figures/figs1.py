@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import membrane, output
+from .. import drawing, membrane
 from ..model import Params
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -104,7 +104,7 @@ INSET_SIZE = (0.38, 0.36)
 def plot(data: FigureData):
     t = data.table
     panels = [p for p in PANELS if (t["panel"] == p).any()]
-    fig, axes = output.figure(len(panels), 2, (9.0, 3.6 * len(panels)))
+    fig, axes = drawing.figure(len(panels), 2, (9.0, 3.6 * len(panels)))
     markers = {1: "^", -1: "v", 0: "o"}
     x = parameter("lambda0").column
     drawn: set[str] = set()

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .. import output
+from .. import drawing
 from ..energy import max_relative_first_variation
 from ..model import F_L, Params
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -99,7 +99,7 @@ def compute(cfg: RunConfig) -> FigureData:
 
 def plot(data: FigureData):
     t = data.table
-    fig, axes = output.figure(2, 3, (11.0, 7.4))
+    fig, axes = drawing.figure(2, 3, (11.0, 7.4))
     lt = r"$\tilde\lambda_0 = \lambda_0 R_0^2/\kappa$"
     common.curve_panel(axes[0, 0], t, "abc", "length_nm", "tube length l (nm)", log_x=True,
                        x="lambda_tilde", xlabel=lt)

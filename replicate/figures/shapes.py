@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..model import Params
 from ..parameters import NAMES, columns, parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -63,7 +63,7 @@ def plot_shape_grid(data: FigureData, param: str) -> object:
     shapes, summary = data.table, data.extra["summary"]
     q = parameter(param)
     top = max(150.0, 1.05 * float(shapes["z_nm"].max()))
-    fig, axes = output.figure(2, 3, (10.5, 7.4))
+    fig, axes = drawing.figure(2, 3, (10.5, 7.4))
     title = f"{q.symbol} ({q.unit})"
     for ax, (panel, d0, coat) in zip(axes.flat, SHAPE_PANELS, strict=True):
         sub = shapes[shapes["panel"] == panel]
