@@ -15,16 +15,16 @@ import os
 import tempfile
 import time
 
-from replicate.figures import fig8
+from replicate import phase_grid
 from replicate.solver import SolverSettings
 
 
 def run(plane: str, n: int, tol: float, workers: int) -> tuple[float, int, int]:
-    p = next(q for q in fig8.planes() if q.name == plane)
-    lines = fig8.lines_of(p, n, SolverSettings(tol=tol))
+    p = next(q for q in phase_grid.planes() if q.name == plane)
+    lines = phase_grid.lines_of(p, n, SolverSettings(tol=tol))
     with tempfile.TemporaryDirectory() as cache:
         t0 = time.perf_counter()
-        report = fig8.run_lines(lines, cache, workers=workers)
+        report = phase_grid.run_lines(lines, cache, workers=workers)
         seconds = time.perf_counter() - t0
     points = sum(len(r["points"]) for r in report.results.values())
     solves = points + sum(r["analysis_solves"] for r in report.results.values())
@@ -34,7 +34,7 @@ def run(plane: str, n: int, tol: float, workers: int) -> tuple[float, int, int]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--plane", default="lambda0_kappa",
-                    choices=[p.name for p in fig8.planes()])
+                    choices=[p.name for p in phase_grid.planes()])
     ap.add_argument("--resolution", type=int, default=20)
     ap.add_argument("--tol", type=float, default=SolverSettings().tol)
     args = ap.parse_args()

@@ -36,11 +36,11 @@ import numpy as np
 import pandas as pd
 
 from . import membrane
+from .branches import behaviour
 from .claims_catalog import CLAIMS, Claim, by_id
 from .commands.stress import INDEPENDENCE_STATES
 from .continuation import SweepPoint
 from .figures import fig5, fig6, figs1
-from .figures.common import behaviour, jump_states, meridian, nearest
 from .figures.shapes import SHAPE_PANELS
 from .foldcurve import FoldCurve, find_cusp, fold_curve
 from .membrane import equilibrium
@@ -49,6 +49,8 @@ from .output import OutputError
 from .parameters import columns
 from .pipeline import FigureData, FigureSpec, RunConfig, load, run_figure
 from .registry import specs
+from .rows import meridian
+from .series import jump_states, nearest
 from .solver import Guess, Solution, SolveError, solve
 
 if TYPE_CHECKING:

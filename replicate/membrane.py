@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import continuation, progress
-from .continuation import CurveAnalysis, StepSize, SweepPoint, march
+from .continuation import MIN_STEP_FRACTION, CurveAnalysis, StepSize, SweepPoint, march
 from .energy import grand_potential_pN_nm, min_second_variation
 from .model import ParameterError, Params
 from .parameters import Parameter, parameter
@@ -39,6 +39,11 @@ from .solver import (
 #: costs 1.5-3 s per failure (D0 traces fail every few steps). On the D0 trace at kappa 42 the
 #: folds are the same to 1e-8 with 5,000 and 20,000 nodes, 3x faster.
 TRACE_MAX_NODES = 5000
+
+#: Wall-time cap (s) of one solve_bvp call in sweeps: a safety net only, far above any
+#: converging solve even on a loaded machine (a cap that converging solves can hit would make
+#: the figures depend on the machine load).
+SOLVE_SECONDS_CAP = 30.0
 
 #: Natural steps of a sweep may refine their guess to at most this many times its nodes, so
 #: that a step past a fold fails fast instead of refining to ``max_nodes``.
@@ -179,12 +184,21 @@ def curve(base: Params, param: str, lo: float, hi: float,
 
 def natural_sweep(base: Params, param: str, values: Sequence[float],
                   settings: SolverSettings | None = None, guess: Solution | None = None,
-                  curve: CurveAnalysis | None = None, stop_on_failure: bool = True,
-                  min_step_fraction: float = 1.0 / 32,
+                  curve: CurveAnalysis | None = None, *, stop_on_failure: bool = False,
+                  min_step_fraction: float = MIN_STEP_FRACTION,
                   on_point: Callable[[SweepPoint], None] | None = None) -> list[SweepPoint]:
-    """Warm-started natural sweep of ``param`` through ``values`` in order (the paper's
-    protocol; see :func:`replicate.continuation.sweep`)."""
-    family = Family(base, param, settings or SolverSettings())
+    """The natural sweep of ``param`` through ``values`` in order, each solve warm-started from
+    the previous state (the paper's protocol, :func:`replicate.continuation.sweep`): past a
+    fold it jumps (to the other stable branch of ``curve`` when given) and a landing on the
+    unstable branch of ``curve`` is corrected; a failed warm step is bisected down to
+    ``min_step_fraction`` of the gap before the sweep jumps. A value that cannot be solved
+    keeps its failed point with the reason and the sweep goes on cold (``stop_on_failure``:
+    it stops there). Unless ``settings`` caps it, one solve may take at most
+    :data:`SOLVE_SECONDS_CAP` s. The one sweep entry point of the package."""
+    settings = settings or SolverSettings()
+    if settings.max_seconds is None:
+        settings = replace(settings, max_seconds=SOLVE_SECONDS_CAP)
+    family = Family(base, param, settings)
     q = parameter(param)
     with progress.stage(f"sweep in {q.symbol}", total=len(values), unit="pt") as line:
 
@@ -198,8 +212,8 @@ def natural_sweep(base: Params, param: str, values: Sequence[float],
             if on_point is not None:
                 on_point(p)
 
-        return continuation.sweep(family, values, guess, min_step_fraction, curve,
-                                  stop_on_failure, seen)
+        return continuation.sweep(family, values, guess, curve, stop_on_failure=stop_on_failure,
+                                  min_step_fraction=min_step_fraction, on_point=seen)
 
 
 # ---------------------------------------------------------------- the robust cold solve

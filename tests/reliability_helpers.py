@@ -8,11 +8,11 @@ import time
 from pathlib import Path
 from typing import Any
 
-from replicate.figures import fig8
+from replicate import phase_grid
 
 
-def synthetic_line(line: fig8.Line) -> dict[str, Any]:
-    """A record of the schema of :func:`replicate.figures.fig8.compute_line` for ``line``: every
+def synthetic_line(line: phase_grid.Line) -> dict[str, Any]:
+    """A record of the schema of :func:`replicate.phase_grid.compute_line` for ``line``: every
     point converged (lengths 50, 51, ... nm)."""
     points = [{"value": v, "converged": True, "start": "cold" if k == 0 else "warm",
                "reason": "", "length_nm": 50.0 + k, "radius_nm": 40.0, "energy_pN_nm": 300.0,
@@ -21,12 +21,12 @@ def synthetic_line(line: fig8.Line) -> dict[str, Any]:
 
 
 def synthetic_boundary(ys: tuple[float, ...]) -> dict[str, Any]:
-    """A record of the schema of :func:`replicate.figures.fig8.plane_boundary`: no fold."""
+    """A record of the schema of :func:`replicate.phase_grid.plane_boundary`: no fold."""
     return {"curve": [], "lines": [[] for _ in ys], "cusps": [], "n_solves": 0,
             "message": "test: no fold", "seconds": 0.1}
 
 
-def slow_line(line: fig8.Line) -> dict[str, Any]:
+def slow_line(line: phase_grid.Line) -> dict[str, Any]:
     """A line that takes ``0.5 + 20 * index`` seconds (lines 0 finish, the others do not) and
     writes its worker's pid to ``$RELIABILITY_PIDS/<name>``."""
     Path(os.environ["RELIABILITY_PIDS"], line.name).write_text(str(os.getpid()))

@@ -12,7 +12,8 @@ import pandas as pd
 import pytest
 from click.testing import CliRunner
 
-from replicate import membrane, output
+from replicate import membrane, output, phase_grid
+from replicate.branches import branch
 from replicate.cli import cli
 from replicate.figures import fig8
 from replicate.parallel import run_tasks
@@ -24,15 +25,15 @@ QUICK = SolverSettings(tol=QUICK_TOL)
 #: converged values (test_solver) and measured ~1e-4; two valid solves of the same point may
 #: differ by that much (e.g. after a change of mesh or BLAS), so compare at 1e-3.
 RTOL = 1e-3
-DIRECTIONS = {p.name: p.direction for p in fig8.planes()}
+DIRECTIONS = {p.name: p.direction for p in phase_grid.planes()}
 
 
-def plane(name: str) -> fig8.Plane:
-    return next(p for p in fig8.planes() if p.name == name)
+def plane(name: str) -> phase_grid.Plane:
+    return next(p for p in phase_grid.planes() if p.name == name)
 
 
-def lines(name: str, n: int = 3, settings: SolverSettings = QUICK) -> list[fig8.Line]:
-    return fig8.lines_with_folds(plane(name), n, settings)
+def lines(name: str, n: int = 3, settings: SolverSettings = QUICK) -> list[phase_grid.Line]:
+    return phase_grid.lines_with_folds(plane(name), n, settings)
 
 
 def as_tables(ls, results):
@@ -44,7 +45,7 @@ def fixed_digest():
     """Other work edits the numerical core while these tests run; the cache key's source
     digest is pinned so that the tests see only the cache logic."""
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(fig8, "core_digest", lambda: "pinned")
+        mp.setattr(phase_grid, "core_digest", lambda: "pinned")
         yield
 
 
@@ -53,13 +54,13 @@ def lk(tmp_path_factory, fixed_digest):
     """The lambda0-kappa plane at 3 x 3, computed serially once (cache folder, report)."""
     ls = lines("lambda0_kappa")
     cache = tmp_path_factory.mktemp("lk_cache")
-    report = fig8.run_lines(ls, cache, workers=1)
+    report = phase_grid.run_lines(ls, cache, workers=1)
     return ls, cache, report
 
 
 def test_lambda0_d0_plane_regression(tmp_path, dataframe_regression):
     ls = lines("lambda0_d0")
-    report = fig8.run_lines(ls, tmp_path, workers=1)
+    report = phase_grid.run_lines(ls, tmp_path, workers=1)
     table, failed, folds = as_tables(ls, report.results)
     assert len(table) == 9 and failed.empty
     # the D0 = 0.02 line folds twice; decreasing lambda0, the dome jumps at the lower fold
@@ -92,13 +93,16 @@ def test_inside_the_bistable_window_the_sweep_keeps_the_branch_it_came_on():
     inside = (lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo))
     values = (0.1, 1.05 * hi, *sorted(inside, reverse=True), 0.95 * lo, 0.001)
     folds = tuple((f.value, f.height, f.kind) for f in curve.folds)  # as fold continuation gives
-    down = fig8.compute_line(fig8.Line("lambda0_d0", 0, base, "lambda0", values, QUICK, folds))
-    up = fig8.compute_line(fig8.Line("lambda0_d0", 1, base, "lambda0", values[::-1], QUICK,
-                                     folds))
+    down = phase_grid.compute_line(
+        phase_grid.Line("lambda0_d0", 0, base, "lambda0", values, QUICK, folds))
+    up = phase_grid.compute_line(
+        phase_grid.Line("lambda0_d0", 1, base, "lambda0", values[::-1], QUICK, folds))
     for res in (down, up):
         assert all(p["converged"] for p in res["points"])
-    rec_down = {p["value"]: fig8._branch(p, folds) for p in down["points"]}
-    rec_up = {p["value"]: fig8._branch(p, folds) for p in up["points"]}
+    rec_down = {p["value"]: branch(p["length_nm"], p["radius_nm"], curve.folds)
+                for p in down["points"]}
+    rec_up = {p["value"]: branch(p["length_nm"], p["radius_nm"], curve.folds)
+              for p in up["points"]}
     for v in inside:
         assert rec_down[v] == "dome" and rec_up[v] == "tube"
     assert rec_down[0.95 * lo] == "tube" and rec_up[1.05 * hi] == "dome"  # past the folds
@@ -121,38 +125,38 @@ def test_states_follow_the_sweep_direction(lk):
 
 def test_interrupted_run_resumes_with_only_the_missing_lines(lk, tmp_path):
     ls, _, full = lk
-    tasks = fig8.tasks_of(ls)
+    tasks = phase_grid.tasks_of(ls)
 
     def stop_after_first(name):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        run_tasks(fig8.compute_line, tasks, tmp_path, workers=1, on_done=stop_after_first)
+        run_tasks(phase_grid.compute_line, tasks, tmp_path, workers=1, on_done=stop_after_first)
     assert sorted(p.stem for p in tmp_path.glob("*.json")) == [ls[0].name]
     # a limited run (one line), then a full rerun on two processes: only the rest is computed
-    part = fig8.run_lines(ls, tmp_path, workers=1, limit=1)
+    part = phase_grid.run_lines(ls, tmp_path, workers=1, limit=1)
     assert part.reused == [ls[0].name] and part.computed == [ls[1].name]
     assert part.missing == [ls[2].name] and not part.complete
-    rest = fig8.run_lines(ls, tmp_path, workers=2)
+    rest = phase_grid.run_lines(ls, tmp_path, workers=2)
     assert rest.computed == [ls[2].name]
     assert sorted(rest.reused) == sorted([ls[0].name, ls[1].name])
     for a, b in zip(as_tables(ls, rest.results), as_tables(ls, full.results), strict=True):
         pd.testing.assert_frame_equal(a, b, check_exact=False, rtol=1e-12)
     # a deleted line file is recomputed, nothing else
     (tmp_path / f"{ls[1].name}.json").unlink()
-    again = fig8.run_lines(ls, tmp_path, workers=1)
+    again = phase_grid.run_lines(ls, tmp_path, workers=1)
     assert again.computed == [ls[1].name]
 
 
 def test_changed_settings_do_not_reuse_the_cache(lk):
     ls, cache, _ = lk
-    other = fig8.lines_of(plane("lambda0_kappa"), 3, SolverSettings(tol=QUICK_TOL / 2))
+    other = phase_grid.lines_of(plane("lambda0_kappa"), 3, SolverSettings(tol=QUICK_TOL / 2))
     assert all(a.name == b.name for a, b in zip(ls, other, strict=True))
-    keys = {t.name: t.key for t in fig8.tasks_of(ls)}
-    assert all(t.key != keys[t.name] for t in fig8.tasks_of(other))
+    keys = {t.name: t.key for t in phase_grid.tasks_of(ls)}
+    assert all(t.key != keys[t.name] for t in phase_grid.tasks_of(other))
     # a corrupt file is recomputed, not trusted
     (cache / f"{ls[0].name}.json").write_text("{not json")
-    report = fig8.run_lines(ls, cache, workers=1)
+    report = phase_grid.run_lines(ls, cache, workers=1)
     assert report.computed == [ls[0].name]
     assert json.loads((cache / f"{ls[0].name}.json").read_text())["key"] == keys[ls[0].name]
 
@@ -160,7 +164,7 @@ def test_changed_settings_do_not_reuse_the_cache(lk):
 def test_failed_points_are_marked_not_dropped_or_filled(tmp_path):
     starved = SolverSettings(tol=QUICK_TOL, n_initial=200, max_nodes=300)
     ls = lines("lambda0_kappa", 3, starved)[:1]
-    report = fig8.run_lines(ls, tmp_path, workers=1)
+    report = phase_grid.run_lines(ls, tmp_path, workers=1)
     table, failed, _ = as_tables(ls, report.results)
     points = failed[failed.stage == "sweep"]
     assert len(table) + len(points) == 3
@@ -179,7 +183,7 @@ def test_dask_cluster_gives_the_same_numbers(lk, tmp_path):
     ls, _, local = lk
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
-        remote = fig8.run_lines(ls, tmp_path, dask_address=cluster.scheduler_address)
+        remote = phase_grid.run_lines(ls, tmp_path, dask_address=cluster.scheduler_address)
     assert sorted(remote.computed) == sorted(ln.name for ln in ls)
     for a, b in zip(as_tables(ls, remote.results), as_tables(ls, local.results), strict=True):
         pd.testing.assert_frame_equal(a, b, check_exact=False, rtol=1e-12)

@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate.figures import common
-from replicate.figures.common import sweep
+from replicate import drawing
+from replicate.membrane import natural_sweep
 from replicate.model import Params
 from replicate.pipeline import QUICK_TOL, load
 from replicate.registry import registry
@@ -103,7 +103,7 @@ def test_a_failed_point_keeps_its_row_with_the_reason():
     """A sweep whose solves cannot converge (a node cap far too small) records every failed
     point with where and why, and goes on."""
     starved = SolverSettings(tol=1e-3, n_initial=30, max_nodes=40)
-    points = sweep(Params(), "lambda0", [0.05, 0.04, 0.03], starved)
+    points = natural_sweep(Params(), "lambda0", [0.05, 0.04, 0.03], starved)
     assert len(points) == 3 and not any(p.converged for p in points)
     for p in points:
         assert p.state is None
@@ -210,10 +210,10 @@ def test_overhang_tells_domes_from_tubes(f2, f3, f5):
 @pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig5"])
 def test_legends_and_insets_leave_the_data_free(quick_all, name):
     """Redrawn from the written outputs: no legend or inset lies over a data point (line
-    vertices, markers) of its panel (common.covered, 3 px clearance for the legends)."""
+    vertices, markers) of its panel (drawing.covered, 3 px clearance for the legends)."""
     spec = next(s for s in registry() if s.name == name)
     fig = spec.plot(load(spec, quick_all.out))
-    assert common.covered(fig) == []
+    assert drawing.covered(fig) == []
 
 
 def test_fig5_layout(quick_all):

@@ -23,13 +23,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate.figures import common, fig6, fig7, figs1
-from replicate.figures.common import behaviour, jump, start_guess, sweep
+from replicate import drawing
+from replicate.branches import behaviour
+from replicate.figures import fig6, fig7, figs1
 from replicate.membrane import curve as analyse_curve
+from replicate.membrane import natural_sweep
 from replicate.model import Params
 from replicate.parameters import parameter
 from replicate.pipeline import load
 from replicate.registry import registry
+from replicate.series import jump, start_guess
 from replicate.solver import SolverSettings
 
 RTOL_TIGHT = 2e-5
@@ -93,7 +96,7 @@ def test_natural_sweeps_jump_at_the_folds():
     lo, hi = an.bistable
     assert hi - lo > 5e-4
     values = list(np.round(np.arange(0.0428, 0.04501, 2e-4), 6))
-    fwd, bwd = (jump(sweep(base, "lambda0", v, TOL4, start_guess(an, v), an))
+    fwd, bwd = (jump(natural_sweep(base, "lambda0", v, TOL4, start_guess(an, v), an))
                 for v in (values, values[::-1]))
     rep = figs1.check(an, fwd, bwd)
     assert rep["forward_inside"] and rep["backward_inside"] and rep["forward_above_backward"]
@@ -334,7 +337,7 @@ def test_legends_and_insets_leave_the_data_free(quick_runs, name):
     panel; the caption names the fold rule behind the dashed (unstable) branches and, for the
     published model, that its states are not equilibria of the energy."""
     fig = _redrawn(quick_runs, name)
-    assert common.covered(fig) == []
+    assert drawing.covered(fig) == []
     caption = fig.get_suptitle()
     assert "fold rule" in caption and "not equilibria of the energy" in caption
 
@@ -349,6 +352,6 @@ def test_legends_list_the_styles_that_occur(quick_runs, name, styles):
     (not on a curve)."""
     fig = _redrawn(quick_runs, name)
     texts = [t.get_text() for leg in fig.legends for t in leg.texts]
-    assert [t for t in texts if t in {v[0] for v in common.CURVE_STYLES.values()}] == styles
+    assert [t for t in texts if t in {v[0] for v in drawing.CURVE_STYLES.values()}] == styles
     if name == "figS1":
         assert all(ax.get_legend() is None for ax in fig.axes)

@@ -25,7 +25,7 @@ import pandas as pd
 import pytest
 from click.testing import CliRunner
 
-from replicate import Params, SolverSettings, output, solve
+from replicate import Params, SolverSettings, output, phase_grid, solve
 from replicate.cli import cli
 from replicate.commands import solve as solve_fig
 from replicate.figures import fig8
@@ -290,9 +290,9 @@ sys.path.insert(0, str(Path(__file__).parent))
 import reliability_helpers as helpers  # noqa: E402
 
 
-def one_line() -> tuple[fig8.Line, Task]:
-    (line,) = fig8.lines_of(fig8.planes()[0], 3, SolverSettings(tol=1e-3))[:1]
-    return line, fig8.tasks_of([line])[0]
+def one_line() -> tuple[phase_grid.Line, Task]:
+    (line,) = phase_grid.lines_of(phase_grid.planes()[0], 3, SolverSettings(tol=1e-3))[:1]
+    return line, phase_grid.tasks_of([line])[0]
 
 
 def _with_digest(record: dict) -> str:
@@ -326,25 +326,29 @@ def test_a_corrupt_cached_line_is_recomputed_never_trusted_nor_a_traceback(kind,
     line, task = one_line()
     good = helpers.synthetic_line(line)
     store(tmp_path, task, good)
-    assert load_cached(tmp_path, task, fig8.line_problem) == good  # a good file is used
+    assert load_cached(tmp_path, task, phase_grid.line_problem) == good  # a good file is used
     record = json.loads(cache_path(tmp_path, task.name).read_text())
     data = CORRUPTIONS[kind](record)
     path = cache_path(tmp_path, task.name)
     path.write_bytes(data) if isinstance(data, bytes) else path.write_text(data)
-    assert load_cached(tmp_path, task, fig8.line_problem) is None
+    assert load_cached(tmp_path, task, phase_grid.line_problem) is None
     calls = []
     report = run_tasks(lambda ln: calls.append(ln) or good, [task], tmp_path, workers=1,
-                       validate=fig8.line_problem)
+                       validate=phase_grid.line_problem)
     assert calls == [line] and report.invalid == [task.name]
-    assert load_cached(tmp_path, task, fig8.line_problem) == good  # and the file is good again
+    # and the file is good again
+    assert load_cached(tmp_path, task, phase_grid.line_problem) == good
 
 
 def test_the_cache_key_covers_the_numerical_modules_and_resolutions_do_not_collide():
-    names = {f.relative_to(ROOT / "replicate").as_posix() for f in fig8.core_files()}
+    names = {f.relative_to(ROOT / "replicate").as_posix() for f in phase_grid.core_files()}
     for module in ("energy.py", "solver.py", "model.py", "membrane.py", "parameters.py",
-                   "continuation/trace.py", "continuation/sweep.py", "figures/common.py",
-                   "figures/fig8.py"):
+                   "continuation/trace.py", "continuation/sweep.py", "foldcurve/__init__.py",
+                   "phase_grid.py"):
         assert module in names
+    # what draws, tabulates or reads lines does not compute one: editing it keeps the cache
+    assert not {n for n in names if n.startswith(("drawing/", "figures/"))
+                or n in ("ledger.py", "cli.py", "rows.py", "series.py", "output.py")}
     from replicate.pipeline import RunConfig
 
     def folder(**kw) -> Path:
@@ -362,12 +366,12 @@ def _fill_cache(out: Path, n: int) -> None:
 
     settings = SolverSettings(tol=1e-3)
     cache = fig8._cache_dir(RunConfig(options={"resolution": n}, out=out, settings=settings))
-    for p, task in zip(fig8.planes(), fig8.boundary_tasks(fig8.planes(), n, settings),
-                       strict=True):
+    planes = phase_grid.planes()
+    for p, task in zip(planes, phase_grid.boundary_tasks(planes, n, settings), strict=True):
         boundary = helpers.synthetic_boundary(task.args[1])
         store(cache, task, boundary)
-        lines = fig8.lines_of(p, n, settings, boundary)
-        for ln, line_task in zip(lines, fig8.tasks_of(lines), strict=True):
+        lines = phase_grid.lines_of(p, n, settings, boundary)
+        for ln, line_task in zip(lines, phase_grid.tasks_of(lines), strict=True):
             store(cache, line_task, helpers.synthetic_line(ln))
 
 
@@ -378,12 +382,12 @@ def test_planes_keeps_the_cached_lines_of_the_other_planes(tmp_path):
     assert res.code == 0, res.err
     loaded = output.load("fig8", tmp_path)
     table = loaded.tables[""]
-    assert sorted(table.plane.unique()) == sorted(p.name for p in fig8.planes())
+    assert sorted(table.plane.unique()) == sorted(p.name for p in phase_grid.planes())
     assert len(table) == 3 * 2 * 2  # every plane's rows, none computed
     par = loaded.record["parallel"]
     assert par["lines_computed"] == 0 and par["lines_kept_from_other_planes"] == 4
     assert par["boundaries_computed"] == []
-    assert set(loaded.record["planes"]) == {p.name for p in fig8.planes()}
+    assert set(loaded.record["planes"]) == {p.name for p in phase_grid.planes()}
 
 
 # ---------------------------------------------------------------- 6. the library checks its input
@@ -461,8 +465,8 @@ def _alive(pid: int) -> bool:
 
 
 _STAND_IN = (f"import sys\nsys.path.insert(0, {str(Path(__file__).parent)!r})\n"
-             "import reliability_helpers\nfrom replicate.figures import fig8\n"
-             "fig8.compute_line = reliability_helpers.slow_line\n")
+             "import reliability_helpers\nfrom replicate import phase_grid\n"
+             "phase_grid.compute_line = reliability_helpers.slow_line\n")
 
 
 def _line_files(cache: Path) -> list[str]:

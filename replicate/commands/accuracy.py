@@ -138,6 +138,11 @@ FOLD_BASE = Params(kappa=168.0, lambda0=0.05, d0=0.017)
 FOLD_VALUES = tuple(0.05 * 0.995 ** np.arange(37))
 
 
+#: The sweeps past the fold bisect a failed warm step down to 1/32 of the grid step (finer than
+#: the figures' 1/4): they probe how close to the fold each setting accepts a state.
+FOLD_STEP_FRACTION = 1.0 / 32
+
+
 def spurious_sweeps(quick: bool = False) -> tuple[pd.DataFrame, dict]:
     """Natural sweeps past the fold at several settings, without and with verification.
 
@@ -157,7 +162,8 @@ def spurious_sweeps(quick: bool = False) -> tuple[pd.DataFrame, dict]:
         for verified in (False, True):
             st = replace(s, verify=verified)
             t0 = time.perf_counter()
-            pts = natural_sweep(FOLD_BASE, "lambda0", values, st)
+            pts = natural_sweep(FOLD_BASE, "lambda0", values, st, stop_on_failure=True,
+                                min_step_fraction=FOLD_STEP_FRACTION)
             seconds = time.perf_counter() - t0
             n_spurious = 0
             for pt in pts:

@@ -12,7 +12,6 @@ so on stderr.
 from __future__ import annotations
 
 from .. import drawing, membrane, output
-from ..figures.common import curve_summary, curve_table
 from ..model import ParameterError
 from ..parameters import NAMES, parameter
 from ..pipeline import (
@@ -24,6 +23,7 @@ from ..pipeline import (
     physics_options,
     physics_params,
 )
+from ..rows import curve_summary, curve_table
 
 
 def value_range(cfg: RunConfig) -> tuple[str, float, float]:
@@ -75,7 +75,7 @@ def plot(data: FigureData):
     for ax, ycol, label in ((axes[0, 0], "length_nm", "tube length l (nm)"),
                             (axes[0, 1], "energy_over_kappa", "bending energy E/kappa")):
         drawing.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
-                          df["stable"].astype(bool).to_numpy(), color="k",
+                          df["stable"].to_numpy(bool), color="k",
                           label="traced curve (dashed: unstable)")
         if not folds.empty:
             ax.plot(folds[q.column], folds[ycol], "o", color="C3", ms=4, label="fold")

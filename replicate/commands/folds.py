@@ -22,7 +22,6 @@ import numpy as np
 import pandas as pd
 
 from .. import drawing
-from ..figures.common import ticks
 from ..foldcurve import fold_curve
 from ..model import ParameterError
 from ..parameters import NAMES, Parameter, parameter
@@ -62,10 +61,6 @@ def compute(cfg: RunConfig) -> FigureData:
     return FigureData(fc.table, meta)
 
 
-def _flag(col: pd.Series) -> np.ndarray:
-    return col.astype(str).str.lower().eq("true").to_numpy()
-
-
 def plot(data: FigureData):
     """(a) the fold curves in the (p1, p2) plane, bistable region shaded, cusp marked;
     (b) the tip height along each fold against p2."""
@@ -86,7 +81,7 @@ def plot(data: FigureData):
     pair = [n for n in ("lower", "upper") if n in folds] if len(folds) != 2 else folds
     if len(pair) == 2:
         _shade(plane, df, pair, q1.column, q2.column, q2.log)
-    cusp = df[_flag(df["cusp"])] if not df.empty else df
+    cusp = df[df["cusp"]] if not df.empty else df
     if not cusp.empty:
         plane.plot(cusp[q1.column], cusp[q2.column], "*", color="k", ms=9, zorder=5,
                    label=f"cusp {q2.symbol} = {cusp[q2.column].iloc[0]:.6g} {q2.unit}")
@@ -122,7 +117,7 @@ def _scale(ax, which: str, q: Parameter, lo: float, hi: float) -> None:
     if q.log and (lo, hi) == tuple(q.paper_range) and hi / lo < 50:
         axis.set_major_formatter(ScalarFormatter())
         axis.set_minor_formatter(NullFormatter())
-        axis.set_ticks([t for t in ticks(lo, hi) if lo <= t <= hi])
+        axis.set_ticks([t for t in drawing.ticks(lo, hi) if lo <= t <= hi])
 
 
 def _zoom(x: np.ndarray, box: list[float], log: bool, pad: float = 0.08) -> tuple[float, float]:

@@ -16,11 +16,11 @@ from .analysis import (
 )
 from .problem import Problem
 from .stepping import StepSize
-from .sweep import SweepPoint, sweep
+from .sweep import MIN_STEP_FRACTION, SweepPoint, sweep
 from .trace import Branch, Point, march, trace
 
 __all__ = [
-    "Branch", "CurveAnalysis", "Fold", "Point", "Problem", "StepSize", "SweepPoint",
-    "Transition", "analyse", "known_folds", "march", "segment_at", "steepest_point", "sweep",
-    "trace",
+    "MIN_STEP_FRACTION", "Branch", "CurveAnalysis", "Fold", "Point", "Problem", "StepSize",
+    "SweepPoint", "Transition", "analyse", "known_folds", "march", "segment_at",
+    "steepest_point", "sweep", "trace",
 ]

@@ -13,6 +13,10 @@ from .problem import Problem
 from .stepping import StepSize
 from .trace import march
 
+#: The smallest warm step of a sweep, as a fraction of the gap between two requested values:
+#: a failed step is bisected down to it before the branch is taken to have ended at a fold.
+MIN_STEP_FRACTION = 1.0 / 4
+
 
 @dataclass(frozen=True)
 class SweepPoint:
@@ -43,9 +47,10 @@ def sweep(
     problem: Problem,
     values: Sequence[float],
     guess: Any = None,
-    min_step_fraction: float = 1.0 / 32,
     curve: CurveAnalysis | None = None,
-    stop_on_failure: bool = True,
+    *,
+    stop_on_failure: bool = False,
+    min_step_fraction: float = MIN_STEP_FRACTION,
     on_point: Callable[[SweepPoint], None] | None = None,
 ) -> list[SweepPoint]:
     """Natural-parameter sweep through ``values`` in the given order, warm-starting each solve
@@ -57,10 +62,10 @@ def sweep(
     point of the other stable branch of ``curve`` when given, else cold. With ``curve``, every
     state is also checked against the traced curve: a warm step that lands on its unstable
     middle branch is re-solved on the stable branch the sweep is on. Jumped or corrected points
-    are flagged ``restarted``. If a point cannot be solved, the sweep stops there (the remaining
-    points are returned with ``state=None`` and the reason: where and why), or with
-    ``stop_on_failure=False`` records the failure and goes on cold. The first point is solved
-    cold unless ``guess`` is given.
+    are flagged ``restarted``. A point that cannot be solved keeps its failure (``state=None`` and
+    the reason: where and why) and the sweep goes on cold; with ``stop_on_failure`` it stops
+    there (the remaining points are returned with that reason). The first point is solved cold
+    unless ``guess`` is given.
     """
     values = [float(v) for v in values]
     out: list[SweepPoint] = []

@@ -6,6 +6,8 @@ the package stays cheap for commands that draw nothing.
 
 from __future__ import annotations
 
+import textwrap
+
 #: The matplotlib rcParams of every figure of the project.
 STYLE = {
     "figure.dpi": 110,
@@ -36,3 +38,17 @@ def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] | None = No
     for i, ax in enumerate(axes.flat):
         ax.set_title(f"({chr(ord('a') + i)})", loc="left", fontweight="bold")
     return fig, axes
+
+
+def ticks(lo: float, hi: float) -> list[float]:
+    """Doubling ticks 21, 42, 84, ... (or 1, 2, 4, ...) inside [lo, hi]."""
+    start = lo if lo > 0 else 1.0
+    out, v = [], start
+    while v <= hi * (1 + 1e-9):
+        out.append(round(v, 6))
+        v *= 2
+    return out
+
+
+def wrap(text: str, width: int) -> str:
+    return "\n".join(textwrap.wrap(text, width))

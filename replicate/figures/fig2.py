@@ -17,7 +17,7 @@ from .. import drawing
 from ..membrane import equilibrium
 from ..model import Params, coat_profiles
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import domain_radius_nm
 
 BASE = dict(kappa=42.0, lambda0=0.01, d0=0.015, coat_area=37700.0)
 
@@ -53,7 +53,7 @@ def compute(cfg: RunConfig) -> FigureData:
         "cap_area_nm2": d.a_cap * p.area_scale,
         "flat_cap_radius_nm": p.r0 * math.sqrt(2 * d.a_cap),
         "flat_coat_radius_nm": p.r0 * math.sqrt(2 * d.a_coat),
-        "domain_radius_nm": common.domain_radius_nm(p),
+        "domain_radius_nm": domain_radius_nm(p),
         "solved_cap_edge_arclength_nm": s_edges[0],
         "solved_coat_edge_arclength_nm": s_edges[1],
         "solved_length_nm": sol.length_nm,
@@ -114,7 +114,7 @@ def plot(data: FigureData):
     drawing.draw_shape(ax, solved["r_nm"].to_numpy()[on], solved["z_nm"].to_numpy()[on],
                       color="tab:orange", lw=2.5, label="coat")
     ax.set_aspect("equal", adjustable="box")
-    ax.set_xlim(-common.VIEW_HALF_WIDTH_NM, common.VIEW_HALF_WIDTH_NM)
+    ax.set_xlim(-drawing.VIEW_HALF_WIDTH_NM, drawing.VIEW_HALF_WIDTH_NM)
     ax.set_ylim(-20, max(120.0, 1.15 * float(solved["z_nm"].max())))
     p = data.meta["parameters"]
     ax.set_title("(c) solved shape", loc="left", fontweight="bold")

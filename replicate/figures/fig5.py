@@ -25,10 +25,13 @@ from matplotlib.ticker import NullFormatter, ScalarFormatter
 
 from .. import drawing
 from ..continuation import SweepPoint
-from ..model import Params
+from ..membrane import natural_sweep
+from ..model import LAM, Params
 from ..parameters import columns
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import summary_row
+from ..series import dense_grid
+from ..solver import Solution
 
 KAPPAS = (42.0, 168.0)
 D0S = (0.010, 0.0125, 0.015, 0.0175, 0.020)
@@ -42,6 +45,29 @@ KAPPA_C = 42.0
 LONG_TUBE_ASPECT = 6.0
 
 
+def tube_tension_pN_per_nm(sol: Solution) -> float:
+    """Tension lambda (pN/nm) inside the tube: the arclength-weighted mean of lambda over the
+    near-vertical band where Solution.radius_nm averages r (:meth:`Solution.band_mean`).
+
+    lambda is piecewise constant (it changes only where the coat profiles change), so this is
+    the tension of the coated cylinder between the cap and the coat edge.
+    """
+    return sol.params.tension_scale * sol.band_mean(LAM)
+
+
+def steepest_rise(x: np.ndarray, y: np.ndarray) -> dict[str, float]:
+    """Where y(x) rises fastest between neighbouring points (x sorted): the interval, its slope
+    dy/dx and its midpoint. Used to locate a change of regime (a knee or a jump)."""
+    order = np.argsort(x)
+    x, y = np.asarray(x)[order], np.asarray(y)[order]
+    slope = np.diff(y) / np.diff(x)
+    i = int(np.argmax(slope))
+    lo, hi = i, i + 1
+    return {"x_low": float(x[lo]), "x_high": float(x[hi]), "x_mid": float(0.5 * (x[lo] + x[hi])),
+            "y_low": float(y[lo]), "y_high": float(y[hi]), "y_mid": float(0.5 * (y[lo] + y[hi])),
+            "slope": float(slope[i]), "median_slope": float(np.median(slope))}
+
+
 def _theory_radius(kappa: float, lam_eff: float) -> float:
     """Ideal coated cylinder: R = sqrt(kappa / (2 lambda_eff)) (nm); NaN if lambda_eff <= 0."""
     return math.sqrt(kappa / (2.0 * lam_eff)) if lam_eff > 0 else math.nan
@@ -51,12 +77,12 @@ def table_row(panel: str, param: str, pt: SweepPoint, base: Params) -> dict:
     sol = pt.state
     p = base.with_(**{param: pt.value})
     row = {"panel": panel, **columns(p),
-           **common.summary_row(sol, pt.reason), "restarted": pt.restarted,
+           **summary_row(sol, pt.reason), "restarted": pt.restarted,
            "lambda0_over_kappa_d0sq": p.lambda0 / (p.kappa * p.d0**2),
            "sqrt_coat_area_times_d0": math.sqrt(p.coat_area) * p.d0}
     lam = {"boundary": p.lambda0, "tube": math.nan, "pole": math.nan}
     if sol is not None:
-        lam["tube"] = common.tube_tension_pN_per_nm(sol)
+        lam["tube"] = tube_tension_pN_per_nm(sol)
         lam["pole"] = p.tension_pN_per_nm(sol.tension_tip)
         row["tube"] = bool(sol.length_nm >= LONG_TUBE_ASPECT * sol.radius_nm)
     else:
@@ -91,11 +117,11 @@ def deviation_stats(df: pd.DataFrame) -> dict:
 def compute(cfg: RunConfig) -> FigureData:
     q = cfg.quick
     rows = []
-    lam_grid = common.dense_grid(0.1, 0.001, 3 if q else 8, ())
+    lam_grid = dense_grid(0.1, 0.001, 3 if q else 8, ())
     for kappa in KAPPAS:
         for d0 in D0S_QUICK if q else D0S:
             base = Params(kappa=kappa, d0=d0, lambda0=lam_grid[0], model=cfg.model)
-            for pt in common.sweep(base, "lambda0", lam_grid, cfg.settings):
+            for pt in natural_sweep(base, "lambda0", lam_grid, cfg.settings):
                 row = table_row("b", "lambda0", pt, base)
                 rows.append(row)
                 if row["tube"]:
@@ -104,7 +130,7 @@ def compute(cfg: RunConfig) -> FigureData:
     for coat in COATS_QUICK if q else COATS:
         base = Params(kappa=KAPPA_C, lambda0=LAMBDA0_C, coat_area=coat, d0=d0_grid[0],
                       model=cfg.model)
-        for pt in common.sweep(base, "d0", d0_grid, cfg.settings):
+        for pt in natural_sweep(base, "d0", d0_grid, cfg.settings):
             rows.append(table_row("c", "d0", pt, base))
     table = pd.DataFrame(rows)
     meta = _findings(table)
@@ -135,14 +161,14 @@ def _findings(table: pd.DataFrame) -> dict:
     c = table[(table["panel"] == "c") & table["converged"]]
     for coat, g in c.groupby("coat_area_nm2"):
         if len(g) >= 3:
-            k = common.steepest_rise(g["sqrt_coat_area_times_d0"].to_numpy(),
+            k = steepest_rise(g["sqrt_coat_area_times_d0"].to_numpy(),
                                      g["length_nm"].to_numpy())
             knees.append({"coat_area_nm2": coat, **k})
     b = table[(table["panel"] == "b") & table["converged"]]
     jumps_b = []
     for (kappa, d0), g in b.groupby(["kappa_pN_nm", "d0_per_nm"]):
         if len(g) >= 3:  # l falls with x = lambda0/(kappa D0^2): steepest rise in -log10 x
-            k = common.steepest_rise(-np.log10(g["lambda0_over_kappa_d0sq"].to_numpy()),
+            k = steepest_rise(-np.log10(g["lambda0_over_kappa_d0sq"].to_numpy()),
                                      g["length_nm"].to_numpy())
             jumps_b.append({"kappa_pN_nm": kappa, "d0_per_nm": d0,
                             "x_interval": [10 ** -k["x_low"], 10 ** -k["x_high"]],
@@ -182,13 +208,13 @@ def _findings(table: pd.DataFrame) -> dict:
 def plot(data: FigureData):
     df = data.table
     fig, axes = drawing.figure(2, 2, (10.0, 7.6))
-    df = df[df["converged"].astype(bool)]
+    df = df[df["converged"]]
     a = df[df["panel"] == "a"]
     _radius_panel(axes[0, 0], a)
     _deviation_panel(axes[0, 1], a)
     _length_tension_panel(axes[1, 0], df[df["panel"] == "b"])
     _length_coat_panel(axes[1, 1], df[df["panel"] == "c"], data.meta.get("regime_change_c") or {})
-    common.place_legends(fig)
+    drawing.place_legends(fig)
     return fig
 
 

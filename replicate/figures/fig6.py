@@ -22,10 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import drawing
+from ..branches import behaviour
 from ..model import Params
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import concat_shapes, jump_shape_rows, tidy
+from ..series import Series, jump_reading, jump_states, run_series, shape_note
 
 COAT, D0 = 37700.0, 0.015
 LAMBDA_RANGE = (0.001, 0.1)  # pN/nm
@@ -46,13 +49,13 @@ def compute(cfg: RunConfig) -> FigureData:
     lam_sweep = np.geomspace(LAMBDA_RANGE[1], LAMBDA_RANGE[0], n)  # decreasing
     kap_sweep = np.geomspace(*KAPPA_RANGE, n)  # increasing
     rows, shapes, meta_series = [], [], []
-    found: dict[str, common.Series] = {}
+    found: dict[str, Series] = {}
     for k in QUICK_KAPPAS if cfg.quick else KAPPAS:
-        s = common.run_series(base.with_(kappa=k), "lambda0", *LAMBDA_RANGE, lam_sweep,
+        s = run_series(base.with_(kappa=k), "lambda0", *LAMBDA_RANGE, lam_sweep,
                               cfg.settings, "bc", parameter("kappa").legend(k))
         found[f"kappa={k:g}"] = s
     for lam in QUICK_LAMBDAS if cfg.quick else LAMBDAS:
-        s = common.run_series(base.with_(lambda0=lam), "kappa", *KAPPA_RANGE, kap_sweep,
+        s = run_series(base.with_(lambda0=lam), "kappa", *KAPPA_RANGE, kap_sweep,
                               cfg.settings, "ef", parameter("lambda0").legend(lam))
         found[f"lambda0={lam:g}"] = s
     for s in found.values():
@@ -63,12 +66,12 @@ def compute(cfg: RunConfig) -> FigureData:
             ("a", f"kappa={SHAPE_KAPPA:g}", "lambda0", LAMBDA0_BRACKET),
             ("d", f"lambda0={SHAPE_LAMBDA:g}", "kappa", KAPPA_BRACKET)):
         an = found[key].analysis
-        states = common.jump_states(an, cfg.settings, bracket=bracket)
-        shapes.append(common.jump_shape_rows(states, panel, param,
-                                             common.shape_note(an, bracket=bracket),
+        states = jump_states(an, cfg.settings, bracket=bracket)
+        shapes.append(jump_shape_rows(states, panel, param,
+                                             shape_note(an, bracket=bracket),
                                              200 if cfg.quick else 400))
         readings[param] = {"at": key, "paper_bracket": list(bracket),
-                           **common.jump_reading(an, states)}
+                           **jump_reading(an, states)}
     meta = {
         "conditions": {"coat_area_nm2": COAT, "d0_per_nm": D0, "model": cfg.model},
         "sweeps": {"lambda0": "decreasing, log-spaced 0.1 -> 0.001 pN/nm",
@@ -78,16 +81,16 @@ def compute(cfg: RunConfig) -> FigureData:
         "lambda_tilde_of_transitions": lambda_tilde_check(found),
         "series": meta_series,
     }
-    return FigureData(common.tidy(rows), meta, {"shapes": common.concat_shapes(shapes)})
+    return FigureData(tidy(rows), meta, {"shapes": concat_shapes(shapes)})
 
 
-def lambda_tilde_check(found: dict[str, common.Series]) -> dict:
+def lambda_tilde_check(found: dict[str, Series]) -> dict:
     """The transition of every curve in lambda_tilde = lambda0 R0^2 / kappa: one curve, so the
     values must agree (spread = max - min, relative to the mean)."""
     values = {}
     for key, s in found.items():
         t = s.analysis.transition
-        if t is None or common.behaviour(s.analysis) not in ("snapthrough", "continuous"):
+        if t is None or behaviour(s.analysis) not in ("snapthrough", "continuous"):
             continue
         p = s.analysis.problem.at(t.value)
         values[key] = {"lambda_tilde": p.lambda_tilde, "kind": t.kind}
@@ -98,7 +101,7 @@ def lambda_tilde_check(found: dict[str, common.Series]) -> dict:
 
 def plot(data: FigureData):
     model = data.meta.get("conditions", {}).get("model", "")
-    return common.transition_figure(
+    return drawing.transition_figure(
         data, [("a", "(a) decreasing lambda0, kappa = 168 pN nm", "bc"),
                ("d", "(d) increasing kappa, lambda0 = 0.01 pN/nm", "ef")], log_x=True,
         title=f"Fig 6: coat 37,700 nm$^2$, D0 = 0.015 1/nm ({model} model); sweep points: "

@@ -25,11 +25,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import membrane
+from .. import drawing, membrane
+from ..branches import behaviour, unstable_length
+from ..membrane import natural_sweep
 from ..model import Params
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import concat_shapes, jump_shape_rows, tidy
+from ..series import Series, jump, jump_reading, jump_states, range_ends, run_series, shape_note
 
 KAPPA, LAMBDA0 = 42.0, 0.01
 D0_RANGE = (0.010, 0.020)  # 1/nm, Table 2
@@ -47,23 +50,23 @@ COAT_NOTE = ("coat areas 25,312-62,832 nm^2, the paper's lowest and highest (Fig
              "Table 2 gives 2.5e4-5e4 nm^2: like Figs 3/4 the figure extends to 62,832")
 
 
-def d0_series(base: Params, cfg: RunConfig) -> tuple[common.Series, list[float]]:
+def d0_series(base: Params, cfg: RunConfig) -> tuple[Series, list[float]]:
     """Sweep D0 over the whole range, then trace the curve over a window around the jump."""
     values = d0_values(cfg.quick)
     # no curve yet: a failed step is solved cold; a step that lands on the unstable branch is
     # detected once the curve is traced, and the sweep is then redone with it
-    visited = common.sweep(base.with_(d0=values[0]), "d0", values, cfg.settings)
-    jmp = common.jump(visited)
+    visited = natural_sweep(base.with_(d0=values[0]), "d0", values, cfg.settings)
+    jmp = jump(visited)
     w = QUICK_D0_WINDOW if cfg.quick else D0_WINDOW
     centre = (jmp["value_before"], jmp["value_after"]) if jmp else D0_RANGE
     window = [max(D0_RANGE[0], min(centre) - w), min(D0_RANGE[1], max(centre) + w)]
     an = membrane.curve(base, "d0", *window, cfg.settings)
-    if any(v.state is not None and common.unstable_length(an, v.state.length_nm)
+    if any(v.state is not None and unstable_length(an, v.state.length_nm)
            for v in visited):  # a long step landed on the middle branch: redo with the curve
-        visited = common.sweep(base.with_(d0=values[0]), "d0", values, cfg.settings,
+        visited = natural_sweep(base.with_(d0=values[0]), "d0", values, cfg.settings,
                                curve=an)
-    return common.Series(parameter("kappa").legend(base.kappa), "bc", an, tuple(visited),
-                         common.range_ends(an, cfg.settings)), window
+    return Series(parameter("kappa").legend(base.kappa), "bc", an, tuple(visited),
+                         range_ends(an, cfg.settings)), window
 
 
 def d0_values(quick: bool) -> list[float]:
@@ -74,13 +77,13 @@ def d0_values(quick: bool) -> list[float]:
 
 def compute(cfg: RunConfig) -> FigureData:
     base = Params(kappa=KAPPA, lambda0=LAMBDA0, coat_area=37700.0, model=cfg.model)
-    found: dict[str, common.Series] = {}
+    found: dict[str, Series] = {}
     windows = {}
     for k in QUICK_KAPPAS if cfg.quick else KAPPAS:
         found[f"kappa={k:g}"], windows[f"kappa={k:g}"] = d0_series(base.with_(kappa=k), cfg)
     coats = np.linspace(*COAT_RANGE, QUICK_N_COATS if cfg.quick else N_COATS).round(3)
     for d0 in QUICK_D0S if cfg.quick else D0S:
-        found[f"d0={d0:g}"] = common.run_series(base.with_(d0=d0), "coat_area", *COAT_RANGE,
+        found[f"d0={d0:g}"] = run_series(base.with_(d0=d0), "coat_area", *COAT_RANGE,
                                                 coats, cfg.settings, "ef",
                                                 parameter("d0").legend(d0))
     rows = [r for s in found.values() for r in s.rows()]
@@ -88,11 +91,11 @@ def compute(cfg: RunConfig) -> FigureData:
     for panel, key, param in (("a", f"kappa={SHAPE_KAPPA:g}", "d0"),
                               ("d", f"d0={SHAPE_D0:g}", "coat_area")):
         an = found[key].analysis
-        states = common.jump_states(an, cfg.settings, factor=1.03)
-        shapes.append(common.jump_shape_rows(states, panel, param, common.shape_note(an, 1.03),
+        states = jump_states(an, cfg.settings, factor=1.03)
+        shapes.append(jump_shape_rows(states, panel, param, shape_note(an, 1.03),
                                              200 if cfg.quick else 400))
-        readings[param] = {"at": key, **common.jump_reading(an, states)}
-    coat_folds = {k: common.behaviour(s.analysis) for k, s in found.items()
+        readings[param] = {"at": key, **jump_reading(an, states)}
+    coat_folds = {k: behaviour(s.analysis) for k, s in found.items()
                   if k.startswith("d0=")}
     meta = {
         "conditions": {"kappa_pN_nm": KAPPA, "lambda0_pN_per_nm": LAMBDA0,
@@ -111,12 +114,12 @@ def compute(cfg: RunConfig) -> FigureData:
         "coat_area_behaviour_per_d0": coat_folds,
         "series": [s.meta() for s in found.values()],
     }
-    return FigureData(common.tidy(rows), meta, {"shapes": common.concat_shapes(shapes)})
+    return FigureData(tidy(rows), meta, {"shapes": concat_shapes(shapes)})
 
 
 def plot(data: FigureData):
     model = data.meta.get("conditions", {}).get("model", "")
-    return common.transition_figure(
+    return drawing.transition_figure(
         data, [("a", "(a) increasing D0, kappa = 42 pN nm", "bc"),
                ("d", f"(d) increasing coat area, D0 = {SHAPE_D0:g} 1/nm", "ef")], log_x=False,
         title=f"Fig 7: kappa = 42 pN nm (b, c: four kappa, our reading of the paper's), "

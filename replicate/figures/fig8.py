@@ -14,13 +14,10 @@ and the cusp where they meet, smooth and exact), and on every grid line the fold
 exactly at the line's y (:func:`replicate.foldcurve.folds_on`). The (lambda0, kappa) plane's
 folds are lines lambda0/kappa = const (kappa enters only through lambda0 R0^2/kappa).
 
-Every row of the grid (fixed y parameter) is one *grid line*: a warm-started natural sweep
-(:func:`replicate.continuation.sweep`) along x in the paper's direction: lambda0 decreasing
-(coming from the dome at high tension), coat area increasing (coming from the dome at small
-coats). The line knows its folds (values and tip heights) and nothing else: past a fold the
-sweep jumps at once, landing on the branch beyond by marching in tip height across the fold
-(:func:`replicate.continuation.sweep.land_across`), and a warm step that converged onto the
-unstable branch is re-solved on the stable one. A grid point's state is therefore the one the
+Every row of the grid (fixed y parameter) is one *grid line* (:mod:`replicate.phase_grid`): a
+warm-started natural sweep along x in the paper's direction, lambda0 decreasing (coming from
+the dome at high tension), coat area increasing (coming from the dome at small coats), that
+knows the line's folds and jumps past them. A grid point's state is therefore the one the
 paper's protocol reaches; inside a bistable window that is the dome. A point that cannot be
 solved is recorded as failed and the sweep goes on cold from the next one. No grid line is
 traced.
@@ -41,334 +38,32 @@ Grid lines are independent and run on local processes (``--workers``) or a dask.
 cluster (``--dask ADDRESS``) via :mod:`replicate.parallel`; each finished line is cached at once
 in ``OUT/data/fig8_lines/<config>/<plane>_<index>.json`` (one folder per resolution, model and
 tolerance, so runs of other configurations do not overwrite each other's lines) keyed by a hash
-of its parameters and folds, the solver settings, the model and the source of the numerical
-core, with the digest of its content; a rerun computes only what is missing or fails its checks
-(:func:`line_problem`). The planes' fold curves are cached the same way (``<plane>_boundary``,
-:func:`boundary_problem`). ``--planes`` computes the planes named and keeps the cached lines of
+of its parameters and folds, the solver settings, the model and the source of the modules that
+compute a line (:func:`replicate.phase_grid.core_files`), with the digest of its content; a
+rerun computes only what is missing or fails its checks
+(:func:`replicate.phase_grid.line_problem`). The planes' fold curves are cached the same way
+(``<plane>_boundary``). ``--planes`` computes the planes named and keeps the cached lines of
 the others (their rows and panels stay).
 """
 
 from __future__ import annotations
 
-import hashlib
-import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from .. import drawing, membrane, output
-from ..continuation import Fold, known_folds
-from ..foldcurve import fold_curve, folds_on
-from ..model import ParameterError, Params
-from ..parallel import (
-    DASK_TIMEOUT,
-    ParallelError,
-    RunReport,
-    Task,
-    check_dask_address,
-    default_workers,
-    run_tasks,
-    task_key,
-)
-from ..parameters import NAMES, columns, parameter
+from .. import drawing
+from ..branches import branch
+from ..model import ParameterError
+from ..parallel import DASK_TIMEOUT, ParallelError, check_dask_address, default_workers
+from ..parameters import NAMES, parameter
+from ..phase_grid import Line, Plane, lines_of, planes, run_boundaries, run_lines
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
-from ..solver import Solution, SolveError, SolverSettings
-from . import common
 
-#: Bump when the line computation or its record changes in a way the core-source digest does
-#: not see (6: folds from fold continuation, no traces).
-LINE_VERSION = 6
 DEFAULT_RESOLUTION = 24
 QUICK_RESOLUTION = 5
-#: Sweep steps are halved on failure down to this fraction of a grid step (then cold restart).
-MIN_STEP_FRACTION = 1.0 / 64
-
-
-
-@dataclass(frozen=True)
-class Plane:
-    """A parameter plane: x is swept along each grid line (in ``direction``), y fixed per line."""
-
-    name: str
-    x: str
-    y: str
-    direction: int  # +1: increasing x, -1: decreasing x
-    base: Params
-
-    def x_values(self, n: int) -> np.ndarray:
-        """Grid values of x in sweep order."""
-        v = grid_values(self.x, n)
-        return v if self.direction > 0 else v[::-1]
-
-    def y_values(self, n: int) -> np.ndarray:
-        return grid_values(self.y, n)
-
-    @property
-    def sweep_text(self) -> str:
-        return f"{self.x} {'increasing' if self.direction > 0 else 'decreasing'}"
-
-
-def planes(model_name: str = "published") -> tuple[Plane, ...]:
-    """The three planes of Fig. 8 with the paper's fixed parameters."""
-    base = Params(model=model_name)
-    return (
-        Plane("lambda0_kappa", "lambda0", "kappa", -1, base.with_(coat_area=37700.0, d0=0.015)),
-        Plane("coat_area_d0", "coat_area", "d0", +1, base.with_(kappa=42.0, lambda0=0.01)),
-        Plane("lambda0_d0", "lambda0", "d0", -1, base.with_(coat_area=37700.0, kappa=42.0)),
-    )
-
-
-def grid_values(param: str, n: int) -> np.ndarray:
-    """``n`` values of ``param`` over the paper's range, geometric on log axes, increasing."""
-    q = parameter(param)
-    lo, hi = q.paper_range
-    return np.geomspace(lo, hi, n) if q.log else np.linspace(lo, hi, n)
-
-
-# ---------------------------------------------------------------- one grid line
-
-
-@dataclass(frozen=True)
-class Line:
-    """One grid line: ``param`` swept through ``values`` (in order) at ``base``."""
-
-    plane: str
-    index: int
-    base: Params
-    param: str
-    values: tuple[float, ...]
-    settings: SolverSettings
-    #: the line's folds (value of ``param``, tip height nm, ``min``/``max``), by tip height
-    folds: tuple[tuple[float, float, str], ...] = ()
-
-    @property
-    def name(self) -> str:
-        return f"{self.plane}_{self.index:02d}"
-
-    def columns(self, value: float) -> dict[str, float]:
-        """CSV parameter columns (with units) of the line's state at ``value``."""
-        return columns(self.base.with_(**{self.param: value}))
-
-    def describe(self) -> dict[str, Any]:
-        return {"plane": self.plane, "index": self.index, "base": self.base.as_dict(),
-                "param": self.param, "values": list(self.values),
-                "settings": self.settings.as_dict(), "folds": [list(f) for f in self.folds]}
-
-
-def _point_record(sol: Solution) -> dict[str, float | int | None]:
-    """The derived quantities of a grid state (a missing radius as None) and its mesh size."""
-    return {**output._jsonable(sol.derived()), "n_nodes": sol.n_nodes}
-
-
-def compute_line(line: Line) -> dict[str, Any]:
-    """Sweep one grid line; a JSON-serialisable dict (no NaN).
-
-    :func:`replicate.continuation.sweep` visits the grid values in the paper's order, each
-    warm-started from the previous state (``start = warm``; the first one and any after a
-    failure ``cold``), knowing the line's folds: past a fold it jumps to the stable branch
-    beyond, and a warm step that converged onto the unstable middle branch is re-solved on the
-    stable one (``start = restarted`` for both). ``points``: per grid value ``value``,
-    ``converged``, ``start``, ``reason`` and, when converged, the derived quantities.
-    """
-    t0 = time.perf_counter()
-    curve = None
-    if line.folds:
-        family = membrane.Family(line.base, line.param, line.settings)
-        curve = known_folds(family, tuple(Fold(v, h, k, None) for v, h, k in line.folds),
-                            min(line.values), max(line.values))
-    swept = common.sweep(line.base, line.param, line.values, line.settings, curve=curve,
-                         min_step_fraction=MIN_STEP_FRACTION)
-    points: list[dict[str, Any]] = []
-    for k, pt in enumerate(swept):
-        after_failure = k == 0 or not swept[k - 1].converged
-        start = "cold" if after_failure else "restarted" if pt.restarted else "warm"
-        record: dict[str, Any] = {"value": float(pt.value), "converged": pt.converged,
-                                  "start": start, "reason": pt.reason}
-        if pt.state is not None:
-            record.update(_point_record(pt.state))
-        points.append(record)
-    return {"points": points, "sweep_seconds": time.perf_counter() - t0}
-
-
-# ---------------------------------------------------------------- phase boundaries
-
-
-def plane_boundary(plane: Plane, ys: tuple[float, ...], settings: SolverSettings
-                   ) -> dict[str, Any]:
-    """The phase boundary of ``plane`` (a JSON record): the fold curve of x as y varies over
-    [min, max] of the grid's ``ys``, x within its paper range
-    (:func:`replicate.foldcurve.fold_curve`), and at each y the folds solved exactly."""
-    t0 = time.perf_counter()
-    try:
-        curve = fold_curve(plane.base, plane.x, plane.y, (min(ys), max(ys)), settings,
-                           parameter(plane.x).paper_range)
-        at = folds_on(curve, ys)
-    except SolveError as exc:  # the lines then sweep without knowing their folds
-        return {"curve": [], "lines": [[] for _ in ys], "cusps": [], "n_solves": 0,
-                "message": f"fold continuation failed: {exc.reason}",
-                "seconds": time.perf_counter() - t0}
-    return {"curve": output._jsonable(curve.table.to_dict("records")),
-            "lines": [[[f.value, f.height, f.kind] for f in at[float(y)]] for y in ys],
-            "cusps": [{"x": c.value1, "y": c.value2, "length_nm": c.length_nm}
-                      for c in curve.cusps],
-            "message": curve.message, "n_solves": int(curve.n_solves),
-            "seconds": time.perf_counter() - t0}
-
-
-def boundary_problem(task: Task, result: dict[str, Any]) -> str:
-    """What is wrong with a cached boundary record ("" if nothing)."""
-    _, ys, _ = task.args
-    lines, curve = result.get("lines"), result.get("curve")
-    if not isinstance(lines, list) or len(lines) != len(ys):
-        return "per-line folds missing"
-    for folds in lines:
-        if not (isinstance(folds, list) and all(
-                isinstance(f, list) and len(f) == 3 and _number(f[0], 0.0) and _number(f[1])
-                and f[2] in ("min", "max") for f in folds)):
-            return "malformed folds"
-    if not (isinstance(curve, list) and all(isinstance(r, dict) for r in curve)):
-        return "malformed fold curve"
-    if not (isinstance(result.get("message"), str) and isinstance(result.get("cusps"), list)
-            and _number(result.get("seconds"), 0.0)):
-        return "malformed record"
-    return ""
-
-
-def boundary_tasks(ps: tuple[Plane, ...], n: int, settings: SolverSettings) -> list[Task]:
-    digest = core_digest()
-    out = []
-    for p in ps:
-        ys = tuple(float(v) for v in p.y_values(n))
-        out.append(Task(f"{p.name}_boundary", (p, ys, settings),
-                        task_key(LINE_VERSION, digest, p.name, p.base.as_dict(), ys,
-                                 settings.as_dict())))
-    return out
-
-
-def run_boundaries(ps: tuple[Plane, ...], n: int, settings: SolverSettings, cache_dir: Path,
-                   workers: int | None = None, limit: int | None = None,
-                   dask_address: str | None = None, dask_timeout: float = DASK_TIMEOUT
-                   ) -> RunReport:
-    """Compute, or load from ``cache_dir``, the phase boundary of every plane, in parallel on
-    the same workers as the lines (see :func:`run_lines`)."""
-    return run_tasks(plane_boundary, boundary_tasks(ps, n, settings), cache_dir, workers=workers,
-                     dask_address=dask_address, limit=limit, validate=boundary_problem,
-                     progress=True, label="fold curves of the planes",
-                     dask_timeout=dask_timeout)
-
-
-def _number(x: Any, low: float = -np.inf, high: float = np.inf) -> bool:
-    """A finite JSON number (not a bool) in [low, high]."""
-    return (isinstance(x, (int, float)) and not isinstance(x, bool) and bool(np.isfinite(x))
-            and low <= x <= high)
-
-
-def _point_problem(pt: Any, value: float, line: Line) -> str:
-    if not isinstance(pt, dict):
-        return "not a record"
-    if pt.get("value") != value:
-        return f"value {pt.get('value')!r} instead of {value!r}"
-    if not (isinstance(pt.get("converged"), bool) and isinstance(pt.get("reason"), str)
-            and pt.get("start") in ("cold", "warm", "restarted")):
-        return "converged / start / reason missing"
-    if not pt["converged"]:
-        return ""
-    reach = 10.0 * np.sqrt(line.base.domain_area)  # no length or radius beyond 10x the patch
-    radius = pt.get("radius_nm")
-    ok = (_number(pt.get("length_nm"), -reach, reach)
-          and (radius is None or _number(radius, 0.0, reach))
-          and _number(pt.get("energy_pN_nm"), 0.0) and _number(pt.get("energy_over_kappa"), 0.0)
-          and isinstance(pt.get("n_nodes"), int) and pt["n_nodes"] >= 2)
-    return "" if ok else "a derived quantity is missing, not finite or out of range"
-
-
-def line_problem(task: Task, result: dict[str, Any]) -> str:
-    """What is wrong with a cached line record for ``task`` ("" if nothing): every grid point
-    present with its value, every number finite and in range (the schema of
-    :func:`compute_line`)."""
-    (line,) = task.args
-    points = result.get("points")
-    if not isinstance(points, list) or len(points) != len(line.values):
-        return f"{len(points) if isinstance(points, list) else 'no'} points of {len(line.values)}"
-    for k, (pt, value) in enumerate(zip(points, line.values, strict=True)):
-        why = _point_problem(pt, value, line)
-        if why:
-            return f"point {k}: {why}"
-    if not _number(result.get("sweep_seconds"), 0.0):
-        return "malformed sweep record"
-    return ""
-
-
-#: The package modules that compute a grid line or a plane's boundary (the cache key hashes
-#: their source; modules outside, e.g. the claims ledger or the CLI, do not invalidate it).
-CORE_MODULES = ("model.py", "parameters.py", "solver.py", "energy.py", "membrane.py",
-                "foldcurve.py")
-
-
-def core_files() -> list[Path]:
-    """The source files of everything that computes a grid line: :data:`CORE_MODULES`, the
-    continuation core, the figure helpers and this module."""
-    root = Path(__file__).resolve().parents[1]
-    return [*(root / m for m in CORE_MODULES), *sorted((root / "continuation").glob("*.py")),
-            root / "figures" / "common.py", Path(__file__).resolve()]
-
-
-def core_digest() -> str:
-    """Hash of :func:`core_files`: cached lines are recomputed whenever that code changes."""
-    h = hashlib.sha256()
-    for f in core_files():
-        h.update(f.read_bytes())
-    return h.hexdigest()[:16]
-
-
-def lines_of(plane: Plane, n: int, settings: SolverSettings,
-             boundary: dict[str, Any] | None = None) -> list[Line]:
-    """The ``n`` grid lines of ``plane`` (one per y value), with their folds from the plane's
-    ``boundary`` record (:func:`plane_boundary`) when given."""
-    xs = tuple(float(v) for v in plane.x_values(n))
-    folds = boundary["lines"] if boundary else [[] for _ in range(n)]
-    return [Line(plane.name, i, plane.base.with_(**{plane.y: float(y)}), plane.x, xs, settings,
-                 tuple(tuple(f) for f in folds[i]))
-            for i, y in enumerate(plane.y_values(n))]
-
-
-def lines_with_folds(plane: Plane, n: int, settings: SolverSettings) -> list[Line]:
-    """The grid lines of ``plane`` with their folds, the boundary computed here (uncached)."""
-    ys = tuple(float(v) for v in plane.y_values(n))
-    return lines_of(plane, n, settings, plane_boundary(plane, ys, settings))
-
-
-def tasks_of(lines: list[Line]) -> list[Task]:
-    digest = core_digest()
-    return [Task(ln.name, (ln,), task_key(LINE_VERSION, digest, ln.describe())) for ln in lines]
-
-
-def run_lines(lines: list[Line], cache_dir: Path, workers: int | None = None,
-              dask_address: str | None = None, progress: bool = False,
-              limit: int | None = None, dask_timeout: float = DASK_TIMEOUT) -> RunReport:
-    """Compute, or load from ``cache_dir``, every grid line (see parallel.run_tasks); cached
-    lines are checked against :func:`line_problem` and recomputed if they fail."""
-    return run_tasks(compute_line, tasks_of(lines), cache_dir, workers=workers,
-                     dask_address=dask_address, progress=progress, limit=limit,
-                     label="grid lines",
-                     validate=line_problem, dask_timeout=dask_timeout)
-
-
-# ---------------------------------------------------------------- tables
-
-
-def _branch(point: dict, folds: tuple[tuple[float, float, str], ...]) -> str:
-    """The branch (:data:`replicate.figures.common.BRANCHES`) of a grid state: by its length
-    against the line's folds; on a line without folds by its shape (as
-    :func:`replicate.figures.common.branch_of`)."""
-    length, radius = point["length_nm"], point["radius_nm"]
-    if folds:
-        segment = sum(length > h for _, h, _ in folds)
-        return common.branch_label(segment, len(folds) + 1)
-    return "tube" if radius is not None and length >= common.TUBE_ASPECT * radius else "dome"
 
 
 def steepest_between_grid_points(ln: Line, points: list[dict]) -> dict[str, float] | None:
@@ -378,7 +73,7 @@ def steepest_between_grid_points(ln: Line, points: list[dict]) -> dict[str, floa
     ok = [p for p in points if p["converged"]]
     if ln.folds or len(ok) < 3:
         return None
-    shapes = {_branch(p, ()) for p in ok}
+    shapes = {branch(p["length_nm"], p["radius_nm"]) for p in ok}
     if shapes != {"dome", "tube"}:
         return None
     log = parameter(ln.param).log
@@ -415,7 +110,8 @@ def tables(lines: list[Line], results: dict[str, dict], directions: dict[str, in
             if pt["converged"]:
                 ok.append({**head, "point": k, "swept_param": ln.param,
                            "direction": directions[ln.plane], **params, "start": pt["start"],
-                           "branch": _branch(pt, ln.folds),
+                           "branch": branch(pt["length_nm"], pt["radius_nm"],
+                                            ln.known_folds),
                            **{c: pt[c] for c in ("length_nm", "radius_nm", "energy_pN_nm",
                                                  "energy_over_kappa", "n_nodes")},
                            "converged": True})
@@ -751,5 +447,4 @@ SPEC = FigureSpec(
     options=OPTIONS,
 )
 
-__all__ = ["SPEC", "Plane", "Line", "planes", "lines_of", "lines_with_folds", "compute_line",
-           "run_lines", "run_boundaries", "plane_boundary", "tables", "compute", "plot"]
+__all__ = ["SPEC", "tables", "compute", "plot"]

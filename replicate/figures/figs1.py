@@ -8,7 +8,7 @@ started from the previous one. Coarse log spacing elsewhere, a fine uniform step
 where its branch ends: forward at the upper fold (the end of the tube branch), backward at the
 lower fold (the end of the dome branch). The sidecar checks that both jumps fall inside the fold
 pair and that forward jumps above backward. A step that fails past a fold jumps to the other
-stable branch (:func:`replicate.figures.common.sweep`), flagged ``restarted``.
+stable branch (:func:`replicate.figures.natural_sweep`), flagged ``restarted``.
 """
 
 from __future__ import annotations
@@ -16,10 +16,12 @@ from __future__ import annotations
 import numpy as np
 
 from .. import drawing, membrane
+from ..membrane import natural_sweep
 from ..model import Params
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import curve_rows, curve_summary, sweep_rows, tidy
+from ..series import jump, range_ends, start_guess
 
 KAPPA, D0 = 168.0, 0.017
 COATS, QUICK_COATS = (37700.0, 62832.0), (37700.0,)
@@ -67,16 +69,16 @@ def compute(cfg: RunConfig) -> FigureData:
         base = Params(kappa=KAPPA, d0=D0, coat_area=coat, model=cfg.model)
         an = membrane.curve(base, "lambda0", *LAMBDA_RANGE, cfg.settings)
         values = grid(an, cfg.quick)
-        rows += common.curve_rows(an, panel, "traced curve", common.range_ends(an, cfg.settings))
+        rows += curve_rows(an, panel, "traced curve", range_ends(an, cfg.settings))
         jumps = {}
         for name, vals in (("forward", values), ("backward", values[::-1])):
-            points = common.sweep(base, "lambda0", vals, cfg.settings,
-                                  common.start_guess(an, vals), an)
-            rows += common.sweep_rows(points, base, "lambda0", panel, f"{name} sweep", an)
-            jumps[name] = common.jump(points)
+            points = natural_sweep(base, "lambda0", vals, cfg.settings,
+                                  start_guess(an, vals), an)
+            rows += sweep_rows(points, base, "lambda0", panel, f"{name} sweep", an)
+            jumps[name] = jump(points)
             jumps[f"{name}_restarted"] = sum(p.restarted for p in points)
             jumps[f"{name}_failed"] = sum(not p.converged for p in points)
-        per_coat.append({"panel": panel, "coat_area_nm2": coat, "curve": common.curve_summary(an),
+        per_coat.append({"panel": panel, "coat_area_nm2": coat, "curve": curve_summary(an),
                          "n_sweep_values": len(values),
                          "fine_step_pN_per_nm": QUICK_FINE_STEP if cfg.quick else FINE_STEP,
                          **check(an, jumps["forward"], jumps["backward"]),
@@ -84,7 +86,7 @@ def compute(cfg: RunConfig) -> FigureData:
                                                                           "_failed"))}})
     meta = {"conditions": {"kappa_pN_nm": KAPPA, "d0_per_nm": D0, "model": cfg.model},
             "coats": per_coat}
-    return FigureData(common.tidy(rows), meta)
+    return FigureData(tidy(rows), meta)
 
 
 def _window(table, panel: str) -> tuple[float, float] | None:
@@ -114,7 +116,7 @@ def plot(data: FigureData):
         for col, (y, ylabel) in enumerate((("length_nm", "tube length l (nm)"),
                                            ("energy_pN_nm", "bending energy E (pN nm)"))):
             ax = axes[row, col]
-            drawn |= common.curve_panel(ax, t, panel, y, ylabel, log_x=True, markers=markers,
+            drawn |= drawing.curve_panel(ax, t, panel, y, ylabel, log_x=True, markers=markers,
                                         legend_loc=None)
             ax.set_title(f"({chr(97 + 2 * row + col)}) coat {coat:,.0f} nm$^2$", loc="left",
                          fontweight="bold")
@@ -123,18 +125,18 @@ def plot(data: FigureData):
     model = data.meta.get("conditions", {}).get("model", "")
     fig.suptitle(f"Fig S1: kappa = 168 pN nm, D0 = 0.017 1/nm ({model} model): forward (^, "
                  "lambda0 increasing) and backward (v, decreasing) natural sweeps\n"
-                 + common.stability_note([model]), fontsize=8)
+                 + drawing.stability_note([model]), fontsize=8)
     # one legend for all panels (the same series and symbols), below them
-    common.figure_legend(fig, drawn, *axes[0, 0].get_legend_handles_labels())
+    drawing.figure_legend(fig, drawn, *axes[0, 0].get_legend_handles_labels())
     return fig
 
 
 def _fold_inset(ax, sub, x: str, y: str, win: tuple[float, float], markers: dict) -> None:
     """A zoom on the fold pair (dotted), placed where it covers no data of ``ax``."""
-    ins = ax.inset_axes(common.free_box(ax, INSET_SIZE, INSET_CORNERS))
+    ins = ax.inset_axes(drawing.free_box(ax, INSET_SIZE, INSET_CORNERS))
     ins.set_zorder(10)  # above the main panel's markers
     for i, (_, g) in enumerate(sub.groupby("series", sort=False)):
-        common.draw_series(ins, g, x, y, f"C{i}", "", markers=markers)
+        drawing.draw_series(ins, g, x, y, f"C{i}", "", markers=markers)
     pad = 0.6 * (win[1] - win[0]) + 2e-4
     ins.set_xlim(win[0] - pad, win[1] + pad)
     inside = sub[sub[x].astype(float).between(*ins.get_xlim()) & sub[y].notna()]

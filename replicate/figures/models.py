@@ -21,10 +21,12 @@ import math
 import numpy as np
 
 from .. import drawing
+from ..branches import behaviour
 from ..energy import max_relative_first_variation
 from ..model import F_L, Params
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import curve_summary, describe_transition, tidy
+from ..series import run_series
 from .fig6 import LAMBDA0_BRACKET
 
 COAT, D0 = 37700.0, 0.015
@@ -37,11 +39,11 @@ PAPER_BRACKET = LAMBDA0_BRACKET  # pN/nm, transition at kappa = 168 (docs/paper_
 
 def reading(an) -> dict | None:
     """Transition of a curve with its lambda_tilde."""
-    t = common.describe_transition(an)
+    t = describe_transition(an)
     if t is None:
         return None
     p = an.problem.at(t["value"])
-    return {**t, "lambda_tilde": p.lambda_tilde, "behaviour": common.behaviour(an),
+    return {**t, "lambda_tilde": p.lambda_tilde, "behaviour": behaviour(an),
             "bistable": list(an.bistable) if an.bistable else None, "maxwell": an.maxwell,
             "folds": [{"value": f.value, "length_nm": f.height, "kind": f.kind}
                       for f in an.folds]}
@@ -52,10 +54,10 @@ def compute(cfg: RunConfig) -> FigureData:
     rows, meta_models = [], {}
     for model in MODELS:
         base = Params(kappa=KAPPA, lambda0=LAMBDA0, d0=D0, coat_area=COAT, model=model)
-        lam = common.run_series(base, "lambda0", *LAMBDA_RANGE,
+        lam = run_series(base, "lambda0", *LAMBDA_RANGE,
                                 np.geomspace(LAMBDA_RANGE[1], LAMBDA_RANGE[0], n), cfg.settings,
                                 "abc", model)
-        kap = common.run_series(base, "kappa", *KAPPA_RANGE, np.geomspace(*KAPPA_RANGE, n),
+        kap = run_series(base, "kappa", *KAPPA_RANGE, np.geomspace(*KAPPA_RANGE, n),
                                 cfg.settings, "e", model)
         lam_rows = lam.rows()
         fv = {p.height: max_relative_first_variation(p.state)
@@ -81,10 +83,10 @@ def compute(cfg: RunConfig) -> FigureData:
             "first_variation_max_relative": {"min": float(fvs.min()),
                                              "median": float(np.median(fvs)),
                                              "max": float(fvs.max())},
-            "curve_lambda0": common.curve_summary(lam.analysis),
-            "curve_kappa": common.curve_summary(kap.analysis),
+            "curve_lambda0": curve_summary(lam.analysis),
+            "curve_kappa": curve_summary(kap.analysis),
         }
-    table = common.tidy(rows)
+    table = tidy(rows)
     r0 = Params().r0
     table.insert(8, "lambda_tilde", table["lambda0_pN_per_nm"].astype(float) * r0**2
                  / table["kappa_pN_nm"].astype(float))
@@ -101,9 +103,9 @@ def plot(data: FigureData):
     t = data.table
     fig, axes = drawing.figure(2, 3, (11.0, 7.4))
     lt = r"$\tilde\lambda_0 = \lambda_0 R_0^2/\kappa$"
-    common.curve_panel(axes[0, 0], t, "abc", "length_nm", "tube length l (nm)", log_x=True,
+    drawing.curve_panel(axes[0, 0], t, "abc", "length_nm", "tube length l (nm)", log_x=True,
                        x="lambda_tilde", xlabel=lt)
-    common.curve_panel(axes[0, 1], t, "abc", "energy_over_kappa", r"$E/\kappa$", log_x=True,
+    drawing.curve_panel(axes[0, 1], t, "abc", "energy_over_kappa", r"$E/\kappa$", log_x=True,
                        x="lambda_tilde", xlabel=lt, legend_loc=None)
     ax = axes[0, 2]
     sub = t[(t["panel"] == "abc") & t["first_variation_max_relative"].notna()]
@@ -119,11 +121,11 @@ def plot(data: FigureData):
     ax.set_xlabel(lt)
     ax.set_ylabel("first variation, max relative over bumps")
     ax.legend(title="0: equilibrium of the energy", title_fontsize=6)
-    common.curve_panel(axes[1, 0], t, "d", "length_nm", "tube length l (nm)", log_x=True)
+    drawing.curve_panel(axes[1, 0], t, "d", "length_nm", "tube length l (nm)", log_x=True)
     axes[1, 0].axvspan(*PAPER_BRACKET, color="0.9", zorder=0)
     axes[1, 0].set_title("(d) kappa = 168 pN nm (grey: paper's bracket)", loc="left",
                          fontweight="bold")
-    common.curve_panel(axes[1, 1], t, "e", "length_nm", "tube length l (nm)", log_x=True)
+    drawing.curve_panel(axes[1, 1], t, "e", "length_nm", "tube length l (nm)", log_x=True)
     axes[1, 1].set_title("(e) lambda0 = 0.01 pN/nm", loc="left", fontweight="bold")
     ax = axes[1, 2]
     ax.axis("off")
@@ -149,8 +151,8 @@ def plot(data: FigureData):
     ax.set_title("(f) readings", loc="left", fontweight="bold")
     fig.suptitle("Model variants at coat 37,700 nm$^2$, D0 = 0.015 1/nm: published (f_L = 1/2) "
                  "vs variational (f_L = 1); points: decreasing-lambda0 (v) / increasing-kappa "
-                 "(^) sweeps\n" + common.stability_note(MODELS), fontsize=8)
-    common.place_legends(fig, shared=[axes[0, :2]])  # (a, b): one legend
+                 "(^) sweeps\n" + drawing.stability_note(MODELS), fontsize=8)
+    drawing.place_legends(fig, shared=[axes[0, :2]])  # (a, b): one legend
     return fig
 
 

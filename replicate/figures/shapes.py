@@ -13,10 +13,12 @@ from collections.abc import Sequence
 import pandas as pd
 
 from .. import drawing
+from ..membrane import natural_sweep
 from ..model import Params
 from ..parameters import NAMES, columns, parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import domain_radius_nm, meridian, summary_row
+from ..series import dense_grid, states_at
 
 #: Panels (a-c) vary D0 at coat 37,700 nm^2; panels (d-f) vary the coat area at D0 0.015.
 SHAPE_PANELS: tuple[tuple[str, float, float], ...] = (
@@ -38,17 +40,17 @@ def shape_grid(cfg: RunConfig, base: Params, param: str, curves: Sequence[float]
         key = (d0, coat)
         if key not in cache:
             p = base.with_(d0=d0, coat_area=coat, **{param: grid[0]})
-            cache[key] = common.states_at(common.sweep(p, param, grid, cfg.settings), curves)
+            cache[key] = states_at(natural_sweep(p, param, grid, cfg.settings), curves)
         for value in curves:
             pt = cache[key].get(value)
             sol = pt.state if pt else None
             head = {"panel": panel, **columns(base.with_(d0=d0, coat_area=coat,
                                                          **{param: value}))}
             reason = pt.reason if pt else "value not reached"
-            rows.append({**head, **common.summary_row(sol, reason),
+            rows.append({**head, **summary_row(sol, reason),
                          "restarted": bool(pt and pt.restarted)})
             if sol is not None:
-                shapes.append(common.meridian(sol, 300 if cfg.quick else 800).assign(**head))
+                shapes.append(meridian(sol, 300 if cfg.quick else 800).assign(**head))
     if not shapes:  # nothing converged: an empty shape table with the right columns
         shapes = [pd.DataFrame(columns=["arclength_nm", "r_nm", "z_nm"]).assign(
             **{"panel": "", **columns(base)})]
@@ -68,20 +70,20 @@ def plot_shape_grid(data: FigureData, param: str) -> object:
     for ax, (panel, d0, coat) in zip(axes.flat, SHAPE_PANELS, strict=True):
         sub = shapes[shapes["panel"] == panel]
         mine = summary[summary["panel"] == panel]
-        ok = mine[mine["converged"].astype(bool)].set_index(q.column)
+        ok = mine[mine["converged"]].set_index(q.column)
         curves = [(f"{v:g}: l = {ok.at[v, 'length_nm']:.0f} nm"
-                   + (" *" if common.flag(ok.at[v, "overhang"]) else ""), g)
+                   + (" *" if bool(ok.at[v, "overhang"]) else ""), g)
                   for v, g in sub.groupby(q.column, sort=True)]
-        common.shape_panel(ax, curves, float(data.meta["domain_radius_nm"]), top,
+        drawing.shape_panel(ax, curves, float(data.meta["domain_radius_nm"]), top,
                            legend_title=title)
-        missing = mine[~mine["converged"].astype(bool)]
+        missing = mine[~mine["converged"]]
         note = "" if missing.empty else f"\n(no state: {', '.join(map(str, missing[q.column]))})"
         ax.set_title(f"({panel}) D0 = {d0:.3f} 1/nm, coat = {coat:,.0f} nm$^2$" + note,
                      loc="left", fontweight="bold")
     fig.suptitle(("lambda0: the boundary tension. " if param == "lambda0" else "")
                  + "* overhang: the meridian turns back (some r at several heights z), the "
                  "paper's criterion for a tube", fontsize=8)
-    common.place_legends(fig, outside=False)
+    drawing.place_legends(fig, outside=False)
     return fig
 
 
@@ -95,7 +97,7 @@ def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
     direction = "decreasing" if span[1] < span[0] else "increasing"
 
     def grid(quick: bool) -> list[float]:
-        return common.dense_grid(*span, per_decade[0] if quick else per_decade[1], curves)
+        return dense_grid(*span, per_decade[0] if quick else per_decade[1], curves)
 
     def compute(cfg: RunConfig) -> FigureData:
         base = Params(model=cfg.model, **fixed)
@@ -104,8 +106,8 @@ def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
         meta = {
             "sweep": {"param": param, "direction": direction, f"values_{q.column_unit}": values},
             **{parameter(k).column: v for k, v in fixed.items()},
-            "domain_radius_nm": common.domain_radius_nm(base),
-            "view": f"|r| <= {common.VIEW_HALF_WIDTH_NM:g} nm; inset: whole domain, view dashed",
+            "domain_radius_nm": domain_radius_nm(base),
+            "view": f"|r| <= {drawing.VIEW_HALF_WIDTH_NM:g} nm; inset: whole domain, view dashed",
             "curves": table.to_dict("records"),
         }
         return FigureData(shapes, meta, {"summary": table})
