@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from . import model
+from .bvp import area_and_rate, mesh_in_t
 from .membrane import curve as analyse_curve
 from .membrane import equilibrium
 from .model import Dimensionless, Params
@@ -317,8 +318,7 @@ def constants_text(lam_lo: float, lam_hi: float, z_stop: float, ds: float = -1e-
 def state_in_t(sol: Solution) -> tuple[np.ndarray, np.ndarray]:
     """The solution as AUTO sees it: t = (a/A)^(1/4) on the mesh, shape (m,), and the
     7-component state (r, z, psi, H, L, lam, t), shape (7, m) (dimensionless)."""
-    t = (sol.a / sol.dimensionless.a_total) ** 0.25
-    t[0], t[-1] = 0.0, 1.0
+    t = mesh_in_t(sol.a, sol.dimensionless.a_total)
     return t, np.vstack([sol.y, t])
 
 
@@ -382,11 +382,13 @@ def python_rhs(sol: Solution) -> tuple[np.ndarray, np.ndarray]:
     y = sol.y
 
     def f_t(tt: np.ndarray) -> np.ndarray:
-        return model.rhs(d.a_total * tt**4, y, d) * (4.0 * d.a_total * tt**3)
+        a, dadt = area_and_rate(tt, d.a_total)
+        return model.rhs(a, y, d) * dadt
 
     f = np.vstack([f_t(t), np.ones_like(t)])
     jac = np.zeros((7, 7, t.size))
-    jac[:6, :6] = model.rhs_jac(d.a_total * t**4, y, d) * (4.0 * d.a_total * t**3)
+    a, dadt = area_and_rate(t, d.a_total)
+    jac[:6, :6] = model.rhs_jac(a, y, d) * dadt
     h = 1e-7
     jac[:6, 6] = (f_t(t + h) - f_t(t - h)) / (2 * h)
     return f, jac

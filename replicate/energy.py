@@ -19,8 +19,9 @@ import numpy as np
 from scipy.linalg import eigh
 
 from . import model
+from .bvp import refined_mesh, t_of_area
 from .model import PSI, Dimensionless
-from .solver import Solution, refined_mesh
+from .solver import Solution
 
 
 def _cumtrapz(f: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -140,7 +141,7 @@ def smooth_basis(a: np.ndarray, a_total: float, n_modes: int) -> tuple[np.ndarra
     """``n_modes`` overlapping sin^2 bumps, equally spaced in t = (a/A)^(1/4) (the mesh variable,
     fine at the pole and across the coat), each vanishing at both ends of the domain, and their
     a-derivatives; shapes (n_modes, m)."""
-    t = (a / a_total) ** 0.25
+    t = t_of_area(a, a_total)
     centres = np.linspace(0.0, 1.0, n_modes + 2)[1:-1]
     width = 2.0 * (centres[1] - centres[0]) if n_modes > 1 else 0.5
     u = (t[None, :] - centres[:, None]) / width + 0.5  # each bump is sin^2(pi u), u in [0, 1]

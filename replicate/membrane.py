@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import continuation, progress
+from .bvp import moved_nodes
 from .continuation import MIN_STEP_FRACTION, CurveAnalysis, StepSize, SweepPoint, march
 from .energy import grand_potential_pN_nm, min_second_variation
 from .model import ParameterError, Params
@@ -29,7 +30,6 @@ from .solver import (
     SolveError,
     SolverSettings,
     TimeLimit,
-    moved_nodes,
     solve,
     solve_controlled,
 )
@@ -100,7 +100,7 @@ class Family:
         warm = warm_start(state)
         s = self.solve_settings()
         cap = min(s.max_nodes, max(STEP_NODE_FACTOR * warm.n_nodes, 3 * s.n_initial))
-        try:  # nodes move with the edges (solver.moved_nodes)
+        try:  # nodes move with the edges (bvp.moved_nodes)
             return solve(state.params.with_(**{self.param: value}), guess=warm,
                          settings=replace(s, max_nodes=cap))
         except SolveError as exc:

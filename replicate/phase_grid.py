@@ -266,7 +266,7 @@ def line_problem(task: Task, result: dict[str, Any]) -> str:
 #: The package modules and packages that compute a grid line or a plane's boundary, besides
 #: this one: the cache key hashes their source (the tables, the figure, the drawing, the claims
 #: ledger and the CLI do not compute a line: editing them leaves the cached lines valid).
-CORE_MODULES = ("model", "parameters", "solver", "energy", "membrane", "continuation",
+CORE_MODULES = ("model", "parameters", "bvp", "solver", "energy", "membrane", "continuation",
                 "foldcurve")
 
 

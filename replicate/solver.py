@@ -22,6 +22,17 @@ import numpy as np
 from scipy.integrate import solve_bvp
 
 from . import model
+from .bvp import (
+    AreaInterpolant,
+    area_and_rate,
+    area_of_t,
+    initial_mesh,
+    mesh_in_t,
+    moved_nodes,
+    refined_mesh,
+    shifted_unknown,
+    with_unknowns,
+)
 from .model import LAM, PSI, Dimensionless, L, Params, R, Z
 from .parameters import parameter
 
@@ -312,43 +323,7 @@ def integrate_mesh(sol: Solution, density) -> float:
     return float(np.sum(np.diff(a) * (f0[:-1] + 4.0 * fm + f0[1:]) / 6.0))
 
 
-# ---------------------------------------------------------------- mesh and guesses
-
-
-def edge_knots(d: Dimensionless) -> np.ndarray:
-    """Where a state's features sit in area: 0, the cap edge, midway between cap and coat
-    edge, the coat edge and the domain's edge (only 0, coat edge, domain edge when the cap
-    fills the coat)."""
-    if d.a_cap < d.a_coat:
-        return np.array([0.0, d.a_cap, 0.5 * (d.a_cap + d.a_coat), d.a_coat, d.a_total])
-    return np.array([0.0, d.a_coat, d.a_total])
-
-
-def moved_nodes(a: np.ndarray, old: Params, new: Params) -> np.ndarray:
-    """The nodes ``a`` of a state at ``old`` moved with the coat and cap edges to where they
-    are at ``new`` (a piecewise-linear map of area through :func:`edge_knots`; the identity
-    when the edges do not move). A warm start whose values ride on the moved nodes has its
-    edge layers where the new state has them: without it a step in the coat area or D0 starts
-    from layers in the wrong place, and solve_bvp refines there at ~7x the cost of a step in
-    the tension."""
-    k_old, k_new = edge_knots(old.dimensionless()), edge_knots(new.dimensionless())
-    if k_old.size != k_new.size or np.array_equal(k_old, k_new):
-        return a
-    moved = np.interp(a, k_old, k_new)
-    moved[0], moved[-1] = a[0], a[-1]
-    return moved
-
-
-def refined_mesh(a: np.ndarray, refine: int) -> np.ndarray:
-    """Mesh ``a`` with ``refine - 1`` equally spaced extra points in every interval."""
-    t = np.linspace(0.0, 1.0, refine, endpoint=False)
-    inner = (a[:-1, None] + np.diff(a)[:, None] * t[None, :]).ravel()
-    return np.append(inner, a[-1])
-
-
-def initial_mesh(d: Dimensionless, n: int) -> np.ndarray:
-    """The authors' pole-refined mesh a = A t^4, t uniform on [0, 1], n nodes."""
-    return d.a_total * np.linspace(0.0, 1.0, n) ** 4
+# ---------------------------------------------------------------- the flat guess
 
 
 def flat_guess(d: Dimensionless, a: np.ndarray) -> np.ndarray:
@@ -362,10 +337,6 @@ def flat_guess(d: Dimensionless, a: np.ndarray) -> np.ndarray:
 # ---------------------------------------------------------------- the core call
 
 
-def _with(d: Dimensionless, unknown: str | None, value: float) -> Dimensionless:
-    return d if unknown is None else replace(d, **{unknown: value})
-
-
 #: Edge conditions of the force-controlled BVP: ``natural`` (radial traction = lambda0, see
 #: :func:`replicate.model.edge_traction_residual`) or ``tension`` (lambda(A) = lambda0).
 EDGES = ("natural", "tension")
@@ -373,9 +344,7 @@ EDGES = ("natural", "tension")
 
 class BVP:
     """The membrane BVP as solve_bvp takes it, in t with a = A t^4 (the authors' mesh map:
-    dy/dt = 4 A t^3 dy/da). In t the pole layer (a ~ r_pole^2) spans many nodes, whereas in a
-    its intervals shrink to ~1e-11, where differences of O(10) values are round-off and tight
-    tolerances never converge.
+    dy/dt = 4 A t^3 dy/da, :mod:`replicate.bvp`).
 
     Three variants, the ODEs always those of :func:`replicate.model.rhs`:
 
@@ -415,26 +384,26 @@ class BVP:
         self.watch = watch
 
     def dims(self, p) -> Dimensionless:
-        return _with(self.d0, self.unknown, float(p[0])) if self.unknown else self.d0
+        return with_unknowns(self.d0, (self.unknown,), p[:1]) if self.unknown else self.d0
 
     def fun(self, t: np.ndarray, y: np.ndarray, p=None) -> np.ndarray:
         """dy/dt, shape (6, m)."""
         if self.watch is not None:
             self.watch(y)
-        return model.rhs(self.total * t**4, y, self.dims(p)) * (4.0 * self.total * t**3)
+        a, dadt = area_and_rate(t, self.total)
+        return model.rhs(a, y, self.dims(p)) * dadt
 
     def jac(self, t: np.ndarray, y: np.ndarray, p=None):
         """df/dy, shape (6, 6, m); under control also df/dp, shape (6, 1, m)."""
-        x, dadt = self.total * t**4, 4.0 * self.total * t**3
+        x, dadt = area_and_rate(t, self.total)
         dfdy = model.rhs_jac(x, y, self.dims(p)) * dadt
         if not self.controlled:
             return dfdy
         if self.unknown in (None, "lam"):  # force and tension enter only the boundary conditions
             dfdp = np.zeros((model.N_STATE, 1, t.size))
         else:  # the coat profiles depend on p: central difference in that one parameter
-            h = 1e-6 * max(1.0, abs(p[0]))
-            fp = model.rhs(x, y, _with(self.d0, self.unknown, p[0] + h))
-            fm = model.rhs(x, y, _with(self.d0, self.unknown, p[0] - h))
+            up, down, h = shifted_unknown(self.d0, (self.unknown,), p[:1], 0)
+            fp, fm = model.rhs(x, y, up), model.rhs(x, y, down)
             dfdp = ((fp - fm) * (dadt / (2 * h)))[:, None, :]
         return dfdy, dfdp
 
@@ -537,8 +506,7 @@ def _run(
     (:attr:`Solution.pole_force_tilde`)."""
     bvp = BVP(params, param, height, None, edge, force)
     total = bvp.total
-    t_mesh = np.clip(a / total, 0.0, 1.0) ** 0.25
-    t_mesh[0], t_mesh[-1] = 0.0, 1.0
+    t_mesh = mesh_in_t(a, total)
     analytic = settings.analytic_jacobian
 
     def who(p) -> Params:
@@ -548,20 +516,8 @@ def _run(
     res, max_res, bcres, seconds = collocate(
         bvp.fun, bvp.bc, t_mesh, y, None if not bvp.controlled else [bvp.p0],
         bvp.jac if analytic else None, bvp.bc_jac if analytic else None, settings, who)
-    return Solution(who(res.p), settings, total * res.x**4, res.y, max_res, bcres, seconds,
+    return Solution(who(res.p), settings, area_of_t(res.x, total), res.y, max_res, bcres, seconds,
                     AreaInterpolant(res.sol, total))
-
-
-@dataclass(frozen=True)
-class AreaInterpolant:
-    """solve_bvp's C1 cubic interpolant (a function of t) as a function of area a = A t^4
-    (a class, not a closure, so that solutions can be pickled to worker processes)."""
-
-    spline: object
-    total: float
-
-    def __call__(self, a: np.ndarray) -> np.ndarray:
-        return self.spline((np.asarray(a) / self.total) ** 0.25)
 
 
 #: A Newton iterate with |state| above DIVERGED in DIVERGED_CALLS consecutive right-hand-side

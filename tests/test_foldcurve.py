@@ -134,7 +134,7 @@ def test_cusp_converged_in_tolerance(cusp_curve):
 
 def test_extended_jacobian(curve):
     for p1, p2 in (("lambda0", "d0"), ("coat_area", "d0"), ("coat_area", "kappa")):
-        err = extended_jacobian_check(curve.points[0], p1, p2, BASE)
+        err = extended_jacobian_check(curve.points[0], p1, p2)
         assert err["dfdy"] < 1e-6, (p1, p2)
         assert err["dfdp"] < 1e-6, (p1, p2)
         assert err["bc"] < 1e-8, (p1, p2)

@@ -342,7 +342,7 @@ def test_a_corrupt_cached_line_is_recomputed_never_trusted_nor_a_traceback(kind,
 
 def test_the_cache_key_covers_the_numerical_modules_and_resolutions_do_not_collide():
     names = {f.relative_to(ROOT / "replicate").as_posix() for f in phase_grid.core_files()}
-    for module in ("energy.py", "solver.py", "model.py", "membrane.py", "parameters.py",
+    for module in ("energy.py", "bvp.py", "solver.py", "model.py", "membrane.py", "parameters.py",
                    "continuation/trace.py", "continuation/sweep.py", "foldcurve/__init__.py",
                    "phase_grid.py"):
         assert module in names

@@ -173,10 +173,10 @@ def test_integrate_mesh_is_exact_for_cubics_and_thinning_keeps_the_ends(dome):
 
 
 def test_moved_nodes_follow_the_coat_edge_and_reach_the_same_state():
-    """A coat-area step warm from nodes moved with the edges (solver.moved_nodes) lands on the
+    """A coat-area step warm from nodes moved with the edges (bvp.moved_nodes) lands on the
     state the same step reaches from the unmoved nodes, on no more nodes; a tension step moves
     no node."""
-    from replicate.solver import edge_knots, moved_nodes
+    from replicate.bvp import edge_knots, moved_nodes
 
     settings = SolverSettings(tol=1e-5)
     old = Params(kappa=42.0, lambda0=0.01, coat_area=37700.0)

@@ -290,20 +290,21 @@ def residual_measures(sol: Solution, a_min: float = 0.0, per_interval: int = 4
     Only samples with a >= ``a_min`` count (the pole layer a ~ r_pole^2 dominates the measures
     in a). dy/da comes from a central difference of the solver's C1 cubic interpolant in t.
     """
+    from ..bvp import area_and_rate, area_of_t, t_of_area
     from ..model import rhs
 
     total = sol.dimensionless.a_total
-    t_nodes = (sol.a / total) ** 0.25
+    t_nodes = t_of_area(sol.a, total)
     frac = (np.arange(per_interval) + 0.5) / per_interval
     t = (t_nodes[:-1, None] + np.diff(t_nodes)[:, None] * frac[None, :]).ravel()
     h = 1e-6 * np.repeat(np.diff(t_nodes), per_interval)
-    y = sol(total * t**4)
-    dydt = (sol(total * (t + h) ** 4) - sol(total * (t - h) ** 4)) / (2 * h)
-    jac = 4 * total * t**3
-    f = rhs(total * t**4, y, sol.dimensionless)
+    a, jac = area_and_rate(t, total)
+    y = sol(a)
+    dydt = (sol(area_of_t(t + h, total)) - sol(area_of_t(t - h, total))) / (2 * h)
+    f = rhs(a, y, sol.dimensionless)
     r_t = dydt - f * jac
     r_a = r_t / jac
-    keep = total * t**4 >= a_min
+    keep = a >= a_min
     r_t, r_a, f, jac = r_t[:, keep], r_a[:, keep], f[:, keep], jac[keep]
     return {
         "scipy_t": float(np.max(np.abs(r_t) / (1 + np.abs(f * jac)))),
