@@ -10,6 +10,7 @@ says so on stderr, one ``Warning:`` line each.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import os
@@ -24,7 +25,7 @@ import click
 import numpy as np
 
 from . import __version__, output, progress
-from .model import F_L, ParameterError, Params
+from .model import F_L, ParameterError, Params, check_number
 from .output import OutputError, _jsonable
 from .parallel import single_threaded_blas
 from .parameters import NAMES
@@ -132,6 +133,26 @@ def stacked(opts: list[Callable]) -> Callable:
     return decorate
 
 
+class Number(click.ParamType):
+    """A number given on the command line, checked by the package's one range check
+    (:func:`replicate.model.check_number`): a finite real (never NaN or +-inf, which click's
+    FloatRange lets through), an integer where asked, within ``low``..``high`` (closed ends;
+    ``None``: unbounded). Bad input is a :class:`ParameterError` naming the option: one line,
+    exit status 2."""
+
+    def __init__(self, low: float | None = None, high: float | None = None,
+                 integer: bool = False):
+        self.low, self.high, self.integer = low, high, integer
+        self.name = "integer" if integer else "float"
+
+    def convert(self, value, param, ctx):
+        flag = param.opts[0] if param is not None and param.opts else "value"
+        if isinstance(value, str):
+            with contextlib.suppress(ValueError):  # not a number: check_number says so
+                value = float(value)
+        return check_number(flag, value, self.low, self.high, integer=self.integer)
+
+
 def click_option(opt: Option) -> Callable:
     """The click option of a typed :class:`Option`."""
     flag = opt.cli_name or f"--{opt.name.replace('_', '-')}"
@@ -142,8 +163,7 @@ def click_option(opt: Option) -> Callable:
         return click.option(flag, opt.name, is_flag=True, default=bool(opt.default),
                             help=opt.help)
     lo, hi = opt.bounds or (None, None)
-    kinds = {"int": click.IntRange(lo, hi) if opt.bounds else int,
-             "float": click.FloatRange(lo, hi) if opt.bounds else float,
+    kinds = {"int": Number(lo, hi, integer=True), "float": Number(lo, hi),
              "str": str, "choice": click.Choice(list(opt.choices)),
              "path": click.Path(file_okay=False, path_type=Path)}
     return click.option(flag, opt.name, type=kinds[opt.kind], default=opt.default,
@@ -161,7 +181,7 @@ def model_option(default: str | None = "published") -> Callable:
 
 def tol_option(default: float | None = None, help_default: str | None = None) -> Callable:
     return click.option(
-        "--tol", type=click.FloatRange(*TOL_RANGE), default=default,
+        "--tol", type=Number(*TOL_RANGE), default=default,
         show_default=default is not None,
         help="solve_bvp tolerance (relative collocation residual), within the range the "
              f"accuracy study covers ({TOL_RANGE[0]:g}..{TOL_RANGE[1]:g})"
@@ -270,15 +290,15 @@ def cli() -> None:
 @cli.command("cusp")
 @click.option("--param", type=click.Choice(list(NAMES)), default="lambda0", show_default=True,
               help="Parameter of the folding curves.")
-@click.option("--from", "lo", type=float, default=None,
+@click.option("--from", "lo", type=Number(), default=None,
               help="Low end of its range (its units) [default: the paper's range].")
-@click.option("--to", "hi", type=float, default=None,
+@click.option("--to", "hi", type=Number(), default=None,
               help="High end of its range (its units) [default: the paper's range].")
 @click.option("--second", type=click.Choice(list(NAMES)),
               default="d0", show_default=True, help="Parameter in which the fold pair is born.")
-@click.option("--second-from", "s_lo", type=float, required=True,
+@click.option("--second-from", "s_lo", type=Number(), required=True,
               help="Low end of the search interval for --second (its units).")
-@click.option("--second-to", "s_hi", type=float, required=True,
+@click.option("--second-to", "s_hi", type=Number(), required=True,
               help="High end of the search interval for --second (its units).")
 @stacked([click_option(o) for o in physics_options()])
 @model_option()
@@ -289,23 +309,14 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
     """Locate the cusp: the value of --second at which the fold pair in --param is born, as the
     point of the two-parameter fold curve where --second is extremal (replicate.foldcurve)."""
     from .foldcurve import find_cusp
-    from .parameters import parameter
+    from .parameters import parameter, value_range
 
     if param == second:
         raise ParameterError("--second must differ from --param")
     q, q2 = parameter(param), parameter(second)
-    lo = q.paper_range[0] if lo is None else lo
-    hi = q.paper_range[1] if hi is None else hi
     base = Params(kappa=kappa, lambda0=lambda0, d0=d0, coat_area=coat_area, model=model)
-    for name, a, b, what in ((param, lo, hi, "--from/--to"),
-                             (second, s_lo, s_hi, "--second-from/--second-to")):
-        if not 0 < a < b:
-            raise ParameterError(f"{what} = {a:g}, {b:g}: need 0 < low < high")
-        for value in (a, b):
-            try:
-                base.with_(**{name: value})
-            except ParameterError as exc:
-                raise ParameterError(f"{what}: {exc}") from None
+    lo, hi = value_range(param, lo, hi, base, ("--from", "--to"))
+    s_lo, s_hi = value_range(second, s_lo, s_hi, base, ("--second-from", "--second-to"))
     found = find_cusp(base, param, second, (s_lo, s_hi), SolverSettings(tol=tol), (lo, hi))
     c = found.cusp
     if c is None:
@@ -356,9 +367,9 @@ def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
 
 
 @cli.command("bench")
-@click.option("--repeat", type=click.IntRange(1, 1000), default=7, show_default=True,
+@click.option("--repeat", type=Number(1, 1000, integer=True), default=7, show_default=True,
               help="Warm-started solves per median (cold: half as many).")
-@click.option("--tol", "tols", type=click.FloatRange(*TOL_RANGE), multiple=True,
+@click.option("--tol", "tols", type=Number(*TOL_RANGE), multiple=True,
               default=(1e-4, 1e-3), show_default=True, help="Tolerance(s) to benchmark.")
 def bench_cmd(repeat, tols) -> None:
     """Solver speed: cold and warm-started solve times, analytic vs finite-difference Jacobian,

@@ -48,6 +48,8 @@ def check_number(name: str, value: object, low: float | None = None, high: float
     if low is not None and high is None:  # "n > 0" reads better than "0 < n"
         lo, hi = "", f" {'>' if low_open else '>='} {low:g}"
     allowed = lo + name + hi + (f" {unit}" if unit else "") + (" (an integer)" if integer else "")
+    if low is None and high is None:
+        allowed = f"a finite {'integer' if integer else 'number'}" + (f" ({unit})" if unit else "")
     if not _is_number(value):
         raise ParameterError(f"{name} = {value!r} is not a number; allowed: {allowed}")
     v = float(value)

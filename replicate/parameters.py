@@ -8,10 +8,10 @@ Every figure, the CLI help and the CSV columns read it from here.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from .model import ParameterError, Params
+from .model import ParameterError, Params, check_number
 
 #: Unknowns of the dimensionless BVP that a parameter can be traced through (fields of
 #: :class:`replicate.model.Dimensionless`).
@@ -115,3 +115,26 @@ def parameter(name: str) -> Parameter:
 def columns(p: Params) -> dict[str, float]:
     """The registered parameters of a state as CSV columns with units."""
     return {q.column: q.value(p) for q in PARAMETERS.values()}
+
+
+def value_range(name: str, lo: float | None = None, hi: float | None = None,
+                base: Params | None = None, ends: Sequence[str] = ("low", "high")
+                ) -> tuple[float, float]:
+    """The range [lo, hi] of parameter ``name`` (its paper range where an end is not given),
+    checked once for every command and the library: each end a finite number > 0, lo < hi,
+    and with ``base`` both ends allowed values of the parameter at the other parameters of
+    ``base`` (a coat area must fit in the domain). ``ends`` names the two ends in the
+    :class:`ParameterError` (the options, e.g. ``("--from", "--to")``)."""
+    q = parameter(name)
+    values = (q.paper_range[0] if lo is None else lo, q.paper_range[1] if hi is None else hi)
+    low, high = (check_number(end, v, 0.0, low_open=True, unit=q.unit)
+                 for end, v in zip(ends, values, strict=True))
+    if not low < high:
+        raise ParameterError(f"{'/'.join(ends)} = {low:g}, {high:g} {q.unit}: the low end must "
+                             "be below the high end")
+    for end, v in zip(ends, (low, high), strict=True) if base is not None else ():
+        try:
+            base.with_(**{name: v})
+        except ParameterError as exc:
+            raise ParameterError(f"{end}: {exc}") from None
+    return low, high

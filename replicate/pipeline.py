@@ -41,7 +41,9 @@ class Option:
         kind: ``int``, ``float``, ``str``, ``choice``, ``flag`` or ``path``.
         default: value when not given (``None``: the figure's own default, said in ``help``).
         help: one line, with the unit.
-        choices: allowed values of a ``choice``; bounds: (low, high) of an ``int``/``float``.
+        choices: allowed values of a ``choice``; bounds: (low, high) of an ``int``/``float``
+            (closed; ``None``: unbounded), checked on the command line with finiteness (no
+            NaN or +-inf) by :class:`replicate.cli.Number`.
         cli_name: the command-line spelling when it is not ``--name`` (e.g. ``--dask``).
     """
 

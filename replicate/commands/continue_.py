@@ -12,8 +12,7 @@ so on stderr.
 from __future__ import annotations
 
 from .. import drawing, membrane, output
-from ..model import ParameterError
-from ..parameters import NAMES, parameter
+from ..parameters import NAMES, parameter, value_range
 from ..pipeline import (
     FigureData,
     FigureError,
@@ -26,30 +25,10 @@ from ..pipeline import (
 from ..rows import curve_summary, curve_table
 
 
-def value_range(cfg: RunConfig) -> tuple[str, float, float]:
-    """The parameter and its range [lo, hi] (the paper's unless --from / --to), checked before
-    anything is solved: 0 < lo < hi, both allowed values of the parameter at the other
-    parameters (e.g. a coat area below the domain area)."""
-    param = cfg.options["param"]
-    q = parameter(param)
-    lo = q.paper_range[0] if cfg.options.get("lo") is None else float(cfg.options["lo"])
-    hi = q.paper_range[1] if cfg.options.get("hi") is None else float(cfg.options["hi"])
-    if not (lo > 0 and hi > 0):
-        raise ParameterError(f"--from = {lo:g} and --to = {hi:g} must be > 0 {q.unit}")
-    if not lo < hi:
-        raise ParameterError(f"--from = {lo:g} must be below --to = {hi:g} {q.unit}")
-    base = physics_params(cfg)
-    for flag, value in (("--from", lo), ("--to", hi)):
-        try:
-            base.with_(**{param: value})
-        except ParameterError as exc:
-            raise ParameterError(f"{flag}: {exc}") from None
-    return param, lo, hi
-
-
 def compute(cfg: RunConfig) -> FigureData:
-    param, lo, hi = value_range(cfg)
-    base = physics_params(cfg)
+    param, base = cfg.options["param"], physics_params(cfg)
+    lo, hi = value_range(param, cfg.options.get("lo"), cfg.options.get("hi"), base,
+                         ("--from", "--to"))
     an = membrane.curve(base, param, lo, hi, cfg.settings, stability=cfg.options["stability"])
     summary = curve_summary(an)
     stopped = None if an.branch.complete else an.branch.points[-1].value

@@ -31,9 +31,8 @@ import pandas as pd
 from .. import drawing
 from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
 from ..model import Params
-from ..parameters import parameter
+from ..parameters import parameter, value_range
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
-from .folds import checked_range
 
 #: The agreement the issue asks for: every fold within this relative difference.
 RTOL = 1e-5
@@ -48,9 +47,11 @@ def cases(cfg: RunConfig) -> tuple[Case, ...]:
     o = cfg.options
     if all(o.get(k) is None for k in ("kappa", "d0", "lo", "hi")):
         return CASES
-    lo, hi = LAMBDA_RANGE
-    lo, hi = checked_range("lambda0", o.get("lo") or lo, o.get("hi") or hi, "--from/--to")
-    base = Params(kappa=o.get("kappa") or 42.0, d0=o.get("d0") or 0.015, coat_area=37700.0,
+    lo = LAMBDA_RANGE[0] if o.get("lo") is None else o["lo"]
+    hi = LAMBDA_RANGE[1] if o.get("hi") is None else o["hi"]
+    lo, hi = value_range("lambda0", lo, hi, ends=("--from", "--to"))
+    base = Params(kappa=42.0 if o.get("kappa") is None else o["kappa"],
+                  d0=0.015 if o.get("d0") is None else o["d0"], coat_area=37700.0,
                   model=cfg.model)
     name = f"{base.model}-k{base.kappa:g}-d{base.d0:g}"
     return (Case(name, base, lo, hi, -1),)

@@ -24,7 +24,7 @@ import pandas as pd
 from .. import drawing
 from ..foldcurve import fold_curve
 from ..model import ParameterError
-from ..parameters import NAMES, Parameter, parameter
+from ..parameters import NAMES, Parameter, parameter, value_range
 from ..pipeline import (
     FigureData,
     FigureSpec,
@@ -35,26 +35,15 @@ from ..pipeline import (
 )
 
 
-def checked_range(name: str, lo: float | None, hi: float | None, flags: str
-                  ) -> tuple[float, float]:
-    """The range [lo, hi] of parameter ``name`` (its paper range where not given), checked
-    0 < lo < hi; ``flags`` names the options in the error (``--from/--to``)."""
-    q = parameter(name)
-    lo = q.paper_range[0] if lo is None else float(lo)
-    hi = q.paper_range[1] if hi is None else float(hi)
-    if not 0 < lo < hi:
-        raise ParameterError(f"{flags} = {lo:g}, {hi:g} {q.unit}: need 0 < low < high")
-    return lo, hi
-
-
 def compute(cfg: RunConfig) -> FigureData:
     o = cfg.options
     p1, p2 = o["param"], o["second"]
     if p1 == p2:
         raise ParameterError(f"--second must differ from --param (both {p1})")
-    second = checked_range(p2, o.get("lo"), o.get("hi"), "--from/--to")
-    first = checked_range(p1, o.get("param_lo"), o.get("param_hi"), "--param-from/--param-to")
     base = physics_params(cfg)
+    second = value_range(p2, o.get("lo"), o.get("hi"), base, ("--from", "--to"))
+    first = value_range(p1, o.get("param_lo"), o.get("param_hi"), base,
+                        ("--param-from", "--param-to"))
     fc = fold_curve(base, p1, p2, second, cfg.settings, first)
     result = {**fc.summary(), "model": base.model, "found": fc.has_folds}
     meta = {"parameters": base.as_dict(), "solver": cfg.settings.as_dict(), "result": result}

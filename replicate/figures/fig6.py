@@ -25,6 +25,7 @@ import numpy as np
 from .. import drawing
 from ..branches import behaviour
 from ..model import Params
+from ..paper_values import KAPPA_BRACKET, LAMBDA0_BRACKET
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import concat_shapes, jump_shape_rows, tidy
@@ -35,12 +36,10 @@ LAMBDA_RANGE = (0.001, 0.1)  # pN/nm
 KAPPA_RANGE = (21.0, 336.0)  # pN nm
 KAPPAS, QUICK_KAPPAS = (42.0, 84.0, 168.0, 336.0), (42.0, 168.0)
 LAMBDAS, QUICK_LAMBDAS = (0.001, 0.01, 0.02, 0.1), (0.001, 0.01, 0.1)
+#: Panels (a, d): the jump on decreasing lambda0 at this kappa and on increasing kappa at this
+#: lambda0; where a curve does not fold, the states at the ends of the paper's brackets of the
+#: transition (:mod:`replicate.paper_values`).
 SHAPE_KAPPA, SHAPE_LAMBDA = 168.0, 0.01
-#: The paper's brackets of the transition: lambda0 (pN/nm) on decreasing lambda0 at kappa 168
-#: pN nm, and kappa (pN nm) on increasing kappa at lambda0 0.01 pN/nm. Where a curve does not
-#: fold, panels (a, d) show the states at the bracket ends.
-LAMBDA0_BRACKET = (0.017, 0.023)
-KAPPA_BRACKET = (77.7, 88.2)
 
 
 def compute(cfg: RunConfig) -> FigureData:

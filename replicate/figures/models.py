@@ -24,10 +24,10 @@ from .. import drawing
 from ..branches import behaviour
 from ..energy import max_relative_first_variation
 from ..model import F_L, Params
+from ..paper_values import LAMBDA0_BRACKET
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import curve_summary, describe_transition, tidy
 from ..series import run_series
-from .fig6 import LAMBDA0_BRACKET
 
 COAT, D0 = 37700.0, 0.015
 KAPPA, LAMBDA0 = 168.0, 0.01

@@ -5,7 +5,6 @@ plane (:func:`fold_lines`).
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -14,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from ..model import ParameterError, Params
-from ..parameters import NAMES, columns, parameter
+from ..parameters import NAMES, columns, parameter, value_range
 from ..solver import Solution, SolveError, SolverSettings
 from .cusp import CuspPoint, refine_cusp
 from .points import FoldPoint, Pair, start_folds
@@ -100,13 +99,12 @@ def fold_names(n: int) -> list[str]:
 
 
 def _check_pair(p1: str, p2: str, p2_range: tuple[float, float]) -> tuple[float, float]:
-    parameter(p1), parameter(p2)
+    """The range of ``p2``, checked (:func:`replicate.parameters.value_range`), for two
+    different registered parameters."""
+    parameter(p1)
     if p1 == p2:
         raise ParameterError(f"p1 and p2 must differ, both are {p1!r}")
-    lo, hi = (float(v) for v in p2_range)
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise ParameterError(f"p2_range = {p2_range!r} is not an interval lo < hi")
-    return lo, hi
+    return value_range(p2, *p2_range, ends=("p2_range low", "p2_range high"))
 
 
 def _near_piece(fold: FoldPoint, piece: Sequence[FoldPoint]) -> bool:
