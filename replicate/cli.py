@@ -116,7 +116,11 @@ class SpecGroup(OneLineErrors):
         return self._commands_of_specs
 
     def list_commands(self, ctx):
-        return sorted(set(super().list_commands(ctx)) | set(self._spec_commands()))
+        """Every command once, under its name (an alias is said in its help line and still
+        works as a command, :meth:`get_command`)."""
+        from .registry import specs
+
+        return sorted(set(super().list_commands(ctx)) | {spec.name for spec in specs()})
 
     def get_command(self, ctx, name):
         return super().get_command(ctx, name) or self._spec_commands().get(name)
@@ -203,7 +207,7 @@ def common_options(f: Callable, model_default: str | None = "published") -> Call
                      help=f"Reduced version for CI: fewer points, tol {QUICK_TOL:g}."),
         tol_option(help_default=f"{SolverSettings().tol:g}, or {QUICK_TOL:g} with --quick"),
         out_option(),
-        click.option("--replot", is_flag=True,
+        click.option("--replot", "replot_only", is_flag=True,
                      help="Redraw the figure from its CSV and sidecar under --out, solving "
                           "nothing."),
         click.option("--quiet", "-q", is_flag=True,
@@ -263,16 +267,12 @@ def make_command(spec: FigureSpec, name: str) -> click.Command:
         else:
             click.echo((spec.report or (lambda r: written_line(spec.name_for(cfg), r)))(record))
 
-    def entry(**kw):
-        kw["replot_only"] = kw.pop("replot")
-        return command(**kw)
-
     opts = [click_option(o) for o in spec.options]
     if spec.json_result:
         opts.append(click.option("--json", "as_json", is_flag=True,
                                  help="Print exactly one JSON object."))
-    entry = common_options(stacked(opts)(entry), spec.default_model)
-    return click.command(name, help=help_text)(entry)
+    entry = common_options(stacked(opts)(command), spec.default_model)
+    return click.command(name, help=help_text, short_help=spec.listing)(entry)
 
 
 @click.group(cls=SpecGroup, context_settings={"help_option_names": ["-h", "--help"]},
@@ -287,7 +287,7 @@ def cli() -> None:
     """
 
 
-@cli.command("cusp")
+@cli.command("cusp", short_help="The cusp of a fold pair in two parameters (nothing written)")
 @click.option("--param", type=click.Choice(list(NAMES)), default="lambda0", show_default=True,
               help="Parameter of the folding curves.")
 @click.option("--from", "lo", type=Number(), default=None,
@@ -333,9 +333,9 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
                    f"{found.n_solves} solves, {found.seconds:.1f} s; nothing written)")
 
 
-@cli.command("all")
+@cli.command("all", short_help="Every figure and the ledger, then a table of run times")
 @functools.partial(common_options, model_default=None)
-def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
+def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
     """Every figure in order (in a terminal: which one of how many, and what it is doing),
     then a table of run times."""
     from .registry import registry
@@ -348,13 +348,13 @@ def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
     with progress.stage("replicate all", total=len(specs), unit="figure") as line:
         for spec in specs:
             line.show(spec.name)
-            cfg = run_config(model or spec.default_model, quick, tol,
-                             {o.name: o.default for o in spec.options},
-                             shown)
-            if replot:
+            if replot_only:
+                started = time.perf_counter()
                 replot(spec, out, spec.name)
-                times.append((spec.name, 0.0))
+                times.append((spec.name, time.perf_counter() - started))
             else:
+                cfg = run_config(model or spec.default_model, quick, tol,
+                                 {o.name: o.default for o in spec.options}, shown)
                 record = run_figure(spec, cfg, out, command=f"replicate all ({spec.name})")
                 echo_warnings(record)
                 times.append((spec.name, record["seconds"]))
@@ -366,7 +366,7 @@ def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
     click.echo(f"{'total':<{width}}  {time.perf_counter() - t0:7.1f}  -> {out}")
 
 
-@cli.command("bench")
+@cli.command("bench", short_help="Solver speed: cold and warm solves, sweep steps")
 @click.option("--repeat", type=Number(1, 1000, integer=True), default=7, show_default=True,
               help="Warm-started solves per median (cold: half as many).")
 @click.option("--tol", "tols", type=Number(*TOL_RANGE), multiple=True,

@@ -27,6 +27,9 @@ from .solver import OPTIONAL_DERIVED, SolverSettings
 #: Looser tolerance of ``--quick`` runs (fewer points as well; each figure says which).
 QUICK_TOL = 1e-3
 
+#: Longest line of a command in ``replicate --help`` (with its alias): the list fits 80 columns.
+TITLE_WIDTH = 64
+
 
 class FigureError(RuntimeError):
     """A figure could not be made as asked (one line for the user, exit status 1)."""
@@ -103,7 +106,10 @@ class FigureSpec:
 
     Attributes:
         name: output name and command (``fig5``); alias: descriptive alias ('' for none).
-        summary: one-line description; accuracy: a statement of its numerical accuracy.
+        summary: what it computes and writes (the command's ``--help``); accuracy: a statement
+            of its numerical accuracy.
+        title: the line ``replicate --help`` lists it with, at most :data:`TITLE_WIDTH`
+            characters with its alias (default: ``summary`` up to its first colon).
         compute, plot: see the module docstring.
         options: its own options (values arrive in ``RunConfig.options``).
         in_all: whether ``replicate all`` runs it.
@@ -134,6 +140,18 @@ class FigureSpec:
     sparse: Collection[str] = ()
     report: Callable[[dict[str, Any]], str] | None = None
     json_result: str | None = None
+    title: str = ""
+
+    def __post_init__(self) -> None:
+        if len(self.listing) > TITLE_WIDTH:
+            raise ValueError(f"the title of {self.name} is longer than {TITLE_WIDTH} characters "
+                             f"in the command list: {self.listing!r}")
+
+    @property
+    def listing(self) -> str:
+        """Its line in ``replicate --help``: the title and the alias (``(alias: tension)``)."""
+        title = self.title or self.summary.split(":")[0].rstrip(".")
+        return title + (f" (alias: {self.alias})" if self.alias else "")
 
     def name_for(self, cfg: RunConfig) -> str:
         return self.output_name(cfg) if self.output_name else self.name

@@ -316,6 +316,7 @@ def residual_measures(sol: Solution, a_min: float = 0.0, per_interval: int = 4
 SPEC = FigureSpec(
     name="accuracy",
     alias="",
+    title="Errors of l, R, E against tolerance, mesh and run time",
     summary="Accuracy study: errors of l, R, E against tolerance, mesh and run time for a dome, "
             "a state next to a fold and a long tube; spurious solutions past a fold with and "
             "without verification (--quick: tolerances 1e-2..1e-4, meshes 400 and 1000 only).",

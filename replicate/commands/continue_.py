@@ -85,6 +85,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="continue",
     alias="",
+    title="The whole solution curve in one parameter",
     summary="Trace the whole solution curve in one parameter through its folds (tip-height "
             "control): data/continue_<param>.csv (every point), data/continue_<param>.json "
             "(folds, transition, bistable window, Maxwell point), figures/continue_<param>.png.",

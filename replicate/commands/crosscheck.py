@@ -137,6 +137,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="crosscheck",
     alias="",
+    title="The folds against AUTO-07p's limit points",
     summary="Cross-check the project's folds in lambda0 with AUTO-07p's limit points (needs "
             "auto-07p and gfortran). Without --kappa, --d0, --from, --to: the three standard "
             "cases, each with its own model; with any of them: one case, with --model.",

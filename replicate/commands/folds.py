@@ -149,6 +149,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="folds",
     alias="",
+    title="Fold curves and cusp in two parameters",
     summary="Fold curves (the snapthrough's phase boundary) in two parameters by fold "
             "continuation, with the cusp: data/folds_<param>_<second>.csv (one row per point), "
             "data/folds_<param>_<second>.json, figures/folds_<param>_<second>.png.",

@@ -76,6 +76,7 @@ SPEC = FigureSpec(
     default_model="variational",
     name="pull",
     alias="",
+    title="Force-extension curve of a tube pulled out",
     summary="Pull a tube out of the free state: the force-extension curve f(l) with the pole "
             "force solved for at prescribed tip height, the peak force, the Derenyi plateau "
             "2 pi sqrt(2 kappa lambda0): data/pull.csv, data/pull.json, figures/pull.png. "

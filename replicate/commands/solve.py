@@ -70,6 +70,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="solve",
     alias="",
+    title="One equilibrium shape at the given parameters",
     summary="One equilibrium shape at the given parameters: data/solve.csv (the shape and "
             "fields per mesh node), data/solve.json, figures/solve.png.",
     compute=compute,

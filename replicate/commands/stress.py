@@ -252,6 +252,7 @@ def summarise(table: pd.DataFrame, indep: pd.DataFrame) -> dict[str, object]:
 SPEC = FigureSpec(
     name="stress",
     alias="",
+    title="Solves at parameter extremes; independence checks",
     summary="Stress map: cold solves over parameter extremes (converged, or the failure "
             "reason), and pole-offset and domain-size independence (--quick: only the extreme "
             "values of each parameter).",

@@ -127,6 +127,7 @@ def plot(data: FigureData):
 SPEC = FigureSpec(
     name="fig2",
     alias="inputs",
+    title="Fig 2: the domain and the coat profiles",
     summary="Domain sketch and coat input distributions C0(s), D0(s) along the arclength "
             "(coat 37,700 nm^2, D0 0.015 1/nm).",
     compute=compute,

@@ -17,6 +17,7 @@ SPEC = shape_figure(
     curves=(0.1, 0.01, 0.001),
     span=(0.1, 0.001),
     per_decade=(3, 6),
+    title="Fig 3: shapes at three tensions lambda0",
     summary="Shapes for lambda0 = 0.1, 0.01, 0.001 pN/nm (kappa 42): D0 0.010/0.015/0.017 "
             "and coat 25,312/37,700/62,832 nm^2, by decreasing-lambda0 sweeps.",
     accuracy=(

@@ -16,6 +16,7 @@ SPEC = shape_figure(
     curves=(21.0, 42.0, 168.0),
     span=(21.0, 168.0),
     per_decade=(4, 10),
+    title="Fig 4: shapes at three rigidities kappa",
     summary="Shapes for kappa = 21, 42, 168 pN nm (lambda0 0.01): D0 0.010/0.015/0.017 and "
             "coat 25,312/37,700/62,832 nm^2, by increasing-kappa sweeps.",
     accuracy=(

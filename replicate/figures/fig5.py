@@ -325,6 +325,7 @@ def _length_coat_panel(ax, c: pd.DataFrame, regime: dict) -> None:
 SPEC = FigureSpec(
     name="fig5",
     alias="scaling",
+    title="Fig 5: scaling of the tube radius and length",
     summary="Scaling: tube radius vs lambda_eff with sqrt(kappa/(2 lambda_eff)) (from lambda0 "
             "and from the tension in the tube), length vs lambda0/(kappa D0^2) and vs "
             "sqrt(a_coat) D0.",

@@ -110,6 +110,7 @@ def plot(data: FigureData):
 SPEC = FigureSpec(
     name="fig6",
     alias="snapthrough",
+    title="Fig 6: snapthrough in lambda0 and kappa",
     summary="Snapthrough in lambda0 and kappa (coat 37,700 nm^2, D0 0.015): shapes either side "
             "of the transition, l and E against lambda0 (several kappa) and kappa (several "
             "lambda0), traced curves with folds under natural-sweep points.",

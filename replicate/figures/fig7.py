@@ -130,6 +130,7 @@ def plot(data: FigureData):
 SPEC = FigureSpec(
     name="fig7",
     alias="coat",
+    title="Fig 7: snapthrough in D0 and coat area",
     summary="Snapthrough in D0 and in coat area (kappa 42, lambda0 0.01): shapes either side of "
             "the transition (coat area at D0 0.017), l and E against D0 (kappa 21, 42, 84, 168) "
             "and coat area 25,312-62,832 nm^2 (several D0), traced curves with folds under "

@@ -436,6 +436,7 @@ OPTIONS = (
 SPEC = FigureSpec(
     name="fig8",
     alias="phase",
+    title="Fig 8: phase diagrams in three planes",
     summary="Phase diagrams: E/kappa, tube length and radius over the lambda0-kappa, "
             "coat area-D0 and lambda0-D0 planes, with the fold curves and bistable regions.",
     compute=compute,

@@ -152,6 +152,7 @@ def _fold_inset(ax, sub, x: str, y: str, win: tuple[float, float], markers: dict
 SPEC = FigureSpec(
     name="figS1",
     alias="hysteresis",
+    title="Fig S1: hysteresis of the lambda0 sweeps",
     summary="Hysteresis (D0 0.017, kappa 168, two coat areas): l and E along forward and "
             "backward natural lambda0 sweeps, fine step across the fold pair, over the traced "
             "curve.",

@@ -159,6 +159,7 @@ def plot(data: FigureData):
 SPEC = FigureSpec(
     name="models",
     alias="compare-models",
+    title="The two model variants side by side",
     summary="published vs variational model at coat 37,700 nm^2, D0 0.015: l and E/kappa "
             "against lambda0 R0^2/kappa with folds / steepest point, the kappa = 168 and "
             "lambda0 = 0.01 readings, and each model's first-variation check.",

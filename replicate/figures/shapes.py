@@ -89,7 +89,8 @@ def plot_shape_grid(data: FigureData, param: str) -> object:
 
 def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
                  curves: tuple[float, ...], span: tuple[float, float],
-                 per_decade: tuple[int, int], summary: str, accuracy: str) -> FigureSpec:
+                 per_decade: tuple[int, int], title: str, summary: str, accuracy: str
+                 ) -> FigureSpec:
     """The spec of a shape-grid figure: ``param`` swept from ``span[0]`` to ``span[1]``
     (log-spaced, ``per_decade`` values per decade, quick / default, with ``curves`` inserted),
     at the ``fixed`` parameters (physical units)."""
@@ -116,4 +117,4 @@ def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
         return plot_shape_grid(data, param)
 
     return FigureSpec(name=name, alias=alias, summary=summary, compute=compute, plot=plot,
-                      accuracy=accuracy)
+                      accuracy=accuracy, title=title)
