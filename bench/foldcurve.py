@@ -16,7 +16,6 @@ Prints wall and CPU seconds (the machine may be shared: CPU time is the fairer n
 
 import sys
 import time
-from pathlib import Path
 
 from replicate import Params
 from replicate.figures.fig8 import grid_values, planes
@@ -26,9 +25,9 @@ from replicate.parameters import parameter
 
 BASE = Params(kappa=168, coat_area=37700)
 LAM = (0.005, 0.1)
-BISECTION = float((Path(__file__).parents[1] / "tests" / "test_continuation"
-                   / "test_cusp_between_non_folding_and_folding_d0.csv")
-                  .read_text().splitlines()[1].split(",")[1])
+#: The cusp D0 (1/nm) of the deleted bisection on a spline fold indicator (commit a173a5d),
+#: the benchmark's point of comparison.
+BISECTION = 0.015455056381374311
 
 
 def line(name: str, fc) -> None:

@@ -39,9 +39,11 @@ def test_error_below_tol_and_shrinking(table, q):
     assert err[1e-5] < max(0.5 * err[1e-4], 1e-7)
 
 
-def test_observed_order_is_positive(table):
+def test_the_error_falls_at_least_as_fast_as_the_tolerance(table):
+    """The slope of log(error of l) against log(tol) over 1e-3..1e-5: at least 0.9 (the error
+    follows the tolerance; measured 1.16 for the dome, 1.61 for the tube)."""
     order = accuracy.observed_order(table, "length_nm", floor=1e-9)
-    assert order is not None and order > 0.5
+    assert order is not None and order >= 0.9
 
 
 def test_failed_rows_are_written_with_empty_numbers():

@@ -3,6 +3,7 @@ cell holds NaN or infinity, and every figure redraws from its CSV + sidecar (--r
 
 import csv
 import math
+import shutil
 
 import pytest
 from click.testing import CliRunner
@@ -78,3 +79,24 @@ def test_replot_redraws_the_same_figure_without_solving(quick_all, name, monkeyp
     assert png.read_bytes() == before  # the figure is drawn from the CSV in both runs
     data = load(next(s for s in registry() if s.name == name), quick_all.out)
     assert data.meta["replotted_utc"]
+
+
+def test_replicate_all_replot_redraws_every_figure_without_solving(quick_all, tmp_path,
+                                                                   monkeypatch):
+    """`replicate all --replot` on a copy of the quick run: every figure redrawn from its CSV
+    and sidecar, byte for byte the PNG it was computed with, nothing solved, each named in the
+    table of times."""
+    out = tmp_path / "all"
+    shutil.copytree(quick_all.out, out)
+
+    def no_solving(*args, **kwargs):
+        raise AssertionError("--replot must not solve")
+
+    monkeypatch.setattr(solver, "solve_bvp", no_solving)
+    res = CliRunner().invoke(cli, ["all", "--replot", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    for spec in registry():
+        png = f"figures/{spec.name}.png"
+        assert (out / png).read_bytes() == (quick_all.out / png).read_bytes(), spec.name
+        assert load(spec, out).meta["replotted_utc"]
+        assert any(line.split()[:1] == [spec.name] for line in res.output.splitlines())

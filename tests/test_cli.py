@@ -4,6 +4,7 @@ import pytest
 from click.testing import CliRunner
 
 from replicate.cli import cli
+from replicate.registry import specs
 
 
 @pytest.fixture
@@ -11,10 +12,25 @@ def runner():
     return CliRunner()
 
 
-def test_help_lists_commands(runner):
+def test_help_lists_each_command_once_with_its_alias_and_an_uncut_line(runner):
     res = runner.invoke(cli, ["--help"])
     assert res.exit_code == 0
-    assert "solve" in res.output
+    listed = res.output.split("Commands:\n")[1].splitlines()
+    names = [line.split()[0] for line in listed]
+    assert names == sorted({s.name for s in specs()} | {"all", "bench", "cusp"})
+    for spec in specs():
+        (line,) = [ln for ln in listed if ln.split()[0] == spec.name]
+        assert line.split(None, 1)[1] == spec.listing  # the whole title, not cut
+        assert (f"(alias: {spec.alias})" in line) == bool(spec.alias)
+        assert spec.alias not in names or not spec.alias
+    assert all(len(line) <= 80 and "..." not in line for line in listed)
+
+
+def test_an_alias_is_still_the_command(runner):
+    alias, name = runner.invoke(cli, ["tension", "--help"]), runner.invoke(cli, ["fig3", "--help"])
+    assert alias.exit_code == name.exit_code == 0
+    usage, *rest = alias.output.splitlines()
+    assert usage.endswith(" tension [OPTIONS]") and rest == name.output.splitlines()[1:]
 
 
 def test_solve_help_has_units(runner):
@@ -62,12 +78,6 @@ def test_failed_solve_is_one_line_exit_1(runner, tmp_path):
     lines = [ln for ln in res.output.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("Error: solve failed")
     assert not list((tmp_path / "data").glob("solve*"))
-
-
-def test_bare_command_shows_the_help(runner):
-    res = runner.invoke(cli, [])
-    assert res.exit_code == 0
-    assert "Commands:" in res.output and "Usage:" in res.output
 
 
 def test_model_is_a_choice_in_every_command(runner):

@@ -317,10 +317,13 @@ def test_overhang_along_the_curves(quick_runs, name):
 def test_overhang_domes_and_tubes(quick_runs):
     """Fig 6 (e, f) at D0 0.015: every state at lambda0 0.1 pN/nm is a dome without overhang,
     every state at lambda0 0.001 pN/nm an overhanging tube."""
-    df = pd.read_csv(quick_runs[1]["fig6"]["outputs"]["csv"])
+    df = load(next(s for s in registry() if s.name == "fig6"), quick_runs[0]).table
     states = df[df["kind"] != "steepest"]
-    assert not states.loc[states["series"] == "lambda0 = 0.1 pN/nm", "overhang"].astype(bool).any()
-    assert states.loc[states["series"] == "lambda0 = 0.001 pN/nm", "overhang"].astype(bool).all()
+    assert df["overhang"].dtype == "boolean"  # typed when read: True / False, never strings
+    high = states.loc[states["series"] == "lambda0 = 0.1 pN/nm", "overhang"]
+    low = states.loc[states["series"] == "lambda0 = 0.001 pN/nm", "overhang"]
+    assert len(high) > 3 and len(low) > 3 and high.notna().all() and low.notna().all()
+    assert not high.any() and low.all()
 
 
 # ---------------------------------------------------------------- what a reader sees

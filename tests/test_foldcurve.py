@@ -14,9 +14,9 @@ Measured (tol 1e-4, published model, kappa 168, coat 37,700 nm^2):
 """
 
 import json
-from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from click.testing import CliRunner
 
@@ -37,8 +37,6 @@ from replicate.solver import Solution, solve
 BASE = Params(kappa=168, coat_area=37700)
 LAMBDA_RANGE = (0.005, 0.1)
 CUSP_D0 = 0.01545617
-FIXTURE = (Path(__file__).parent / "test_continuation"
-           / "test_cusp_between_non_folding_and_folding_d0.csv")
 COLUMNS = ["fold", *(parameter(p).column for p in NAMES), "length_nm", "energy_pN_nm",
            "radius_nm", "energy_over_kappa", "cusp"]
 
@@ -73,7 +71,10 @@ def test_curve_table(curve):
     lower, upper = t[t.fold == "lower"], t[t.fold == "upper"]
     assert lower["length_nm"].max() < upper["length_nm"].min()
     assert curve.cusp is None and curve.n_solves > 0
-    json.dumps(curve.summary())
+    summary = json.loads(json.dumps(curve.summary()))  # JSON as the sidecar holds it
+    assert summary["folds"] == ["lower", "upper"] and summary["n_points"] == len(t)
+    assert summary["p2_range"] == [0.016, 0.018] and summary["cusps"] == []
+    assert summary["p1_range"] == list(LAMBDA_RANGE)
 
 
 @pytest.mark.parametrize("d0", [0.016, 0.017, 0.018])
@@ -110,19 +111,21 @@ def test_folds_along_for_fig8(traced):
     assert fold.height - 5.0 < warm.length_nm < fold.height  # on the dome branch
 
 
-def test_cusp_versus_bisection(cusp_curve):
-    bisection = float(FIXTURE.read_text().splitlines()[1].split(",")[1])  # 0.0154550564
+def test_cusp_between_traces_without_and_with_folds(cusp_curve):
+    """The cusp is the extremum (minimum) of D0 along the fold curve, both folds end there, and
+    the one-parameter traces agree: 0.5 % below it the curve in lambda0 has no fold, 0.5 %
+    above it a pair."""
     c = cusp_curve.cusp
     assert c is not None
-    # both folds end at the cusp, which is the extremum (minimum) of D0 along the curve
     t = cusp_curve.table
     assert set(t["fold"]) >= {"lower"} and t["cusp"].sum() >= 1
     assert t["d0_per_nm"].min() == pytest.approx(c.value2, rel=1e-12)
     assert t.loc[t["cusp"], "d0_per_nm"].to_numpy() == pytest.approx(c.value2, rel=1e-12)
     assert c.value2 == pytest.approx(CUSP_D0, rel=1e-6)
     assert c.rel_error < 1e-6
-    # the bisection's value, 7.2e-5 below: the error of its spline indicator
-    assert 5e-5 < 1 - bisection / c.value2 < 1e-4
+    below, above = (analyse_curve(BASE.with_(d0=c.value2 * f), "lambda0", *LAMBDA_RANGE)
+                    for f in (0.995, 1.005))
+    assert below.folds == () and len(above.folds) == 2
 
 
 def test_cusp_converged_in_tolerance(cusp_curve):
@@ -173,10 +176,14 @@ def test_folds_cli_json(tmp_path):
     assert res.exit_code == 0, res.output
     record = json.loads(res.output)
     assert record["folds"] == ["lower", "upper"] and record["cusps"] == []
-    assert record["found"] is True and record["n_solves"] > 0
+    assert record["n_solves"] > 0 and record["model"] == "published"
     path = tmp_path / "data" / "folds_lambda0_d0.csv"
     header = path.read_text().splitlines()[0].split(",")
     assert header == COLUMNS
+    table = pd.read_csv(path)  # the rows the JSON counts, inside the ranges asked for
+    assert len(table) == record["n_points"]
+    assert table["d0_per_nm"].between(0.016, 0.017).all()
+    assert table["lambda0_pN_per_nm"].between(0.005, 0.1).all()
     assert (tmp_path / "figures" / "folds_lambda0_d0.png").exists()
     sidecar = json.loads((tmp_path / "data" / "folds_lambda0_d0.json").read_text())
     assert sidecar["result"]["p2_range"] == [0.016, 0.017]

@@ -5,6 +5,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from replicate import Guess, Params, SolveError, SolverSettings, equilibrium, solve
+from replicate.commands.accuracy import residual_measures
 from replicate.model import PSI, R, Z
 from replicate.solver import BVP, Solution, integrate_mesh, solve_controlled
 
@@ -33,9 +34,16 @@ def test_long_tube_radius_close_to_ideal_cylinder(tube):
     assert tube.radius_nm / theory - 1 == pytest.approx(-0.054, abs=0.002)
 
 
-def test_dome_is_short_and_tube_is_long(dome, tube):
-    assert 0 < dome.length_nm < 60
-    assert tube.length_nm > 200
+#: Tip heights (nm) of the conftest dome (kappa 42, lambda0 0.05) and tube (lambda0 0.002) at
+#: D0 0.015, coat 37,700 nm^2, published model, solved at tol 1e-8 (this project, issue 21):
+#: a change of the equations, the parameters or the derived length moves them far more than
+#: the default tolerance's error (README: within 0.4 tol relative).
+DOME_LENGTH_NM, TUBE_LENGTH_NM = 49.5488538, 265.3873904
+
+
+def test_dome_and_tube_lengths_at_the_default_tolerance(dome, tube):
+    assert dome.length_nm == pytest.approx(DOME_LENGTH_NM, rel=0.4 * dome.settings.tol)
+    assert tube.length_nm == pytest.approx(TUBE_LENGTH_NM, rel=0.4 * tube.settings.tol)
 
 
 @pytest.mark.parametrize("lambda0", [0.05, 0.002])
@@ -63,11 +71,15 @@ def test_failed_solve_raises_with_parameters_and_reason(dome):
     assert "mesh nodes" in err.value.reason
 
 
-def test_derived_quantities_are_finite(dome, tube):
+def test_solutions_satisfy_the_equations_between_the_nodes(dome, tube):
+    """Independently of solve_bvp's own residual check: at four points inside every mesh
+    interval the interpolant's derivative matches the right-hand side, |dy/dt - f| / (1 + |f|)
+    in t (what tol bounds as an rms per interval: pointwise 1.5-1.8 tol measured), and the
+    derived quantities are finite."""
     for sol in (dome, tube):
+        assert residual_measures(sol)["scipy_t"] < 3 * sol.settings.tol
         s = sol.summary()
         assert all(math.isfinite(s[k]) for k in ("length_nm", "radius_nm", "energy_pN_nm"))
-        assert s["max_residual"] <= sol.settings.tol
 
 
 @pytest.mark.parametrize("param", ["lambda0", "kappa", "d0", "coat_area"])
@@ -166,9 +178,10 @@ def test_integrate_mesh_is_exact_for_cubics_and_thinning_keeps_the_ends(dome):
     exact = total + total**2 / 2 - 1e-3 * total**3 + 0.25e-6 * total**4
     assert integrate_mesh(dome, density) == pytest.approx(exact, rel=1e-12)
     thin = dome.thinned(10)
-    assert thin.n_nodes == (dome.n_nodes + 1) // 2 + (dome.n_nodes % 2 == 0)
-    assert thin.a[0] == dome.a[0] and thin.a[-1] == dome.a[-1]
-    np.testing.assert_allclose(thin.y, dome(thin.a), rtol=0, atol=0)
+    kept = [*range(0, dome.n_nodes - 1, 2), dome.n_nodes - 1]  # every other node, the last
+    np.testing.assert_array_equal(thin.a, dome.a[kept])
+    # the solution's own nodal values (the interpolant passes through them)
+    np.testing.assert_allclose(thin.y, dome.y[:, kept], rtol=1e-10, atol=1e-12)
     assert dome.thinned(10**6).a is dome.a  # nothing to thin
 
 
