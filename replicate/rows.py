@@ -143,10 +143,11 @@ def curve_rows(an: CurveAnalysis, panel: str, series: str,
     """Rows of a traced curve (kind ``curve``) inside its range [lo, hi], its folds (``fold``)
     and, on a curve without folds, its point of steepest change (``steepest``; values
     interpolated in length, overhang missing: it is a point of the curve, not a state).
-    ``ends``: extra states exactly at the ends of the range (see :func:`range_ends`) with their
-    branch label and stability. The trace runs one length step past the tube end of its range,
-    which in the parameter can be far; those points are left out, so the rows span exactly
-    the range the figure states (every fold is kept: the labels follow from them)."""
+    ``ends``: extra states exactly at the ends of the range (see
+    :func:`replicate.series.range_ends`) with their branch label and stability. The trace runs
+    one length step past the tube end of its range, which in the parameter can be far; those
+    points are left out, so the rows span exactly the range the figure states (every fold is
+    kept: the labels follow from them)."""
     param = an.problem.param
     table = curve_table(an)
     head = {"panel": panel, "series": series, "swept": param}
@@ -184,9 +185,9 @@ def tidy(rows: list[dict]) -> pd.DataFrame:
 
 
 def jump_shape_rows(states, panel: str, param: str, note: str, n: int = 400) -> pd.DataFrame:
-    """Shapes table rows for :func:`jump_states` output: panel, role (before / after), swept
-    parameter, note (what the two states are), parameters, length, overhang and the
-    meridian."""
+    """Shapes table rows for the output of :func:`replicate.series.jump_states`: panel, role
+    (before / after), swept parameter, note (what the two states are), parameters, length,
+    overhang and the meridian."""
     frames = []
     for role, _, sol in states:
         head = {"panel": panel, "role": role, "swept": param, "note": note,

@@ -22,7 +22,7 @@ paper's protocol reaches; inside a bistable window that is the dome. A point tha
 solved is recorded as failed and the sweep goes on cold from the next one. No grid line is
 traced.
 
-Outputs (tables written by :func:`replicate.figures.run_figure`):
+Outputs (tables written by :func:`replicate.pipeline.run_figure`):
 
 * ``data/fig8.csv`` — one row per **converged** grid point;
 * ``data/fig8_failed.csv`` — one row per failed grid point (``converged = False`` and the

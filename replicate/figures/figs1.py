@@ -8,7 +8,7 @@ started from the previous one. Coarse log spacing elsewhere, a fine uniform step
 where its branch ends: forward at the upper fold (the end of the tube branch), backward at the
 lower fold (the end of the dome branch). The sidecar checks that both jumps fall inside the fold
 pair and that forward jumps above backward. A step that fails past a fold jumps to the other
-stable branch (:func:`replicate.figures.natural_sweep`), flagged ``restarted``.
+stable branch (:func:`replicate.membrane.natural_sweep`), flagged ``restarted``.
 """
 
 from __future__ import annotations

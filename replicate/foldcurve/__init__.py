@@ -8,7 +8,8 @@ of a pair are one regular curve through the cusp, continued point by point (:mod
 interpolation in the tip height (:mod:`.cusp`). :func:`fold_curve` and :func:`find_cusp` are
 the entry points (:mod:`.curve`); in the (lambda0, kappa) plane the folds are straight lines
 lambda0 / kappa = const (:func:`fold_lines`). :mod:`.queries` answers what Fig 8 asks: the
-folds at given values of ``p2``, solved exactly. Every BVP here rides on the solver's
+folds at given values of ``p2``, solved exactly; :mod:`.check` holds the Jacobians against
+finite differences. Every BVP here rides on the solver's
 plumbing (:mod:`replicate.bvp`: the mesh map a = A t^4, the interpolant, the unknowns and
 their derivative) and its one checked solve (:func:`replicate.solver.collocate`).
 
@@ -16,15 +17,10 @@ The derivation, the choice of the 14th condition, the predictor, the Jacobians a
 measured accuracy: docs/foldcurve.md.
 """
 
+from .check import extended_jacobian_check
 from .curve import TABLE_COLUMNS, FoldCurve, find_cusp, fold_curve, fold_lines
 from .cusp import CuspPoint
-from .extended import (
-    Arclength,
-    ExtendedProblem,
-    ExtendedResult,
-    extended_jacobian_check,
-    solve_extended,
-)
+from .extended import Arclength, ExtendedProblem, ExtendedResult, solve_extended
 from .points import FoldPoint, fold_at_value
 from .queries import beside_fold, fold_kind, folds_along, folds_at, folds_on
 from .trace import TraceSettings

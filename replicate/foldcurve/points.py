@@ -255,7 +255,7 @@ def start_folds(pair: Pair, value2: float, p1_range: tuple[float, float]
     START_POINTS points, over the whole range only if those do not show two folds. Each fold
     is solved directly from the three traced points around it (:func:`_fold_from_points`);
     should that fail, it is refined as the one-parameter analysis does
-    (:func:`replicate.continuation.refine_fold`) and its null vector taken from two
+    (:func:`replicate.continuation.analysis.refine_fold`) and its null vector taken from two
     controlled states 0.5 nm either side."""
     family = Family(pair.params_at2(value2), pair.p1, pair.settings)
     branch = continuation.trace(family, *p1_range, max_points=START_POINTS)

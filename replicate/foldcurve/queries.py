@@ -44,7 +44,8 @@ def folds_at(curve: FoldCurve, value2: float) -> dict[str, FoldPoint]:
 
 
 def _line_folds_at(curve: FoldCurve, names: list[str], value2: float) -> dict[str, FoldPoint]:
-    """:func:`folds_at` on the lines lambda0 / kappa = const of :func:`fold_lines`."""
+    """:func:`folds_at` on the lines lambda0 / kappa = const of
+    :func:`replicate.foldcurve.fold_lines`."""
     out = {}
     lo1, hi1 = curve.p1_range
     for name in dict.fromkeys(names):
