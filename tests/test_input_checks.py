@@ -26,6 +26,7 @@ from cli_helpers import (
 from replicate import Params, SolverSettings, output, solve
 from replicate.commands import solve as solve_fig
 from replicate.model import ParameterError
+from replicate.registry import specs
 
 # ---------------------------------------------------------------- 6. the library checks its input
 
@@ -109,6 +110,29 @@ def test_bad_input_is_one_line_before_any_solve(args, code, words, tmp_path):
     one_error_line(run_cli([*args, "--out", str(tmp_path)] if args[0] not in ("bench", "cusp")
                            else args), code, *words)
     assert time.perf_counter() - t0 < 1.0
+    assert not list(tmp_path.rglob("*.csv"))
+
+
+def _number_options() -> list[tuple[str, str]]:
+    """(command, option) for every number a command takes: the specs' options, the common
+    --tol and the commands the CLI defines itself."""
+    out = [(spec.name, o.cli_name or f"--{o.name.replace('_', '-')}") for spec in specs()
+           for o in spec.options if o.kind in ("float", "int")]
+    out += [(spec.name, "--tol") for spec in specs()]
+    out += [("all", "--tol"), ("bench", "--tol"), ("bench", "--repeat"), ("cusp", "--from"),
+            ("cusp", "--second-from"), ("cusp", "--kappa")]
+    return out
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_every_number_option_refuses_nan_and_infinity(value, tmp_path):
+    """No NaN or infinity reaches a computation through any option (click's FloatRange lets
+    NaN through): one line naming the option, exit status 2, nothing written."""
+    for command, flag in _number_options():
+        extra = ["--second-from", "0.01", "--second-to", "0.02"] if command == "cusp" else []
+        out = [] if command in ("bench", "cusp") else ["--out", str(tmp_path)]
+        res = run_cli([command, *extra, flag, value, *out])  # the last value counts
+        one_error_line(res, 2, flag)
     assert not list(tmp_path.rglob("*.csv"))
 
 
