@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import NullFormatter, ScalarFormatter
 
-from .. import output
+from .. import output, paper
 from ..continuation import SweepPoint
 from ..model import Params
 from ..parameters import columns
@@ -158,7 +158,8 @@ def _findings(table: pd.DataFrame) -> dict:
             "l_mid_mean_nm": float(np.mean([k["y_mid"] for k in knees])),
             "l_below_nm": [min(k["y_low"] for k in knees), max(k["y_low"] for k in knees)],
             "l_above_nm": [min(k["y_high"] for k in knees), max(k["y_high"] for k in knees)],
-            "paper": "change of regime near l = 150-200 nm",
+            "paper": "change of regime near l = {:g}-{:g} nm".format(
+                *paper.REGIME_CHANGE_LENGTH_NM),
         }
     return {
         "radius_theory": "R = sqrt(kappa / (2 lambda_eff)), lambda_eff = lambda + 2 kappa D0^2",
@@ -285,7 +286,8 @@ def _length_coat_panel(ax, c: pd.DataFrame, regime: dict) -> None:
     for coat, g in c.groupby("coat_area_nm2"):
         ax.plot(g["sqrt_coat_area_times_d0"], g["length_nm"], marker="o", ms=2.5, lw=0.9,
                 label=f"coat {coat:,.0f} nm$^2$")
-    ax.axhspan(150, 200, color="0.9", zorder=0, label="paper: regime change l 150-200 nm")
+    lo, hi = paper.REGIME_CHANGE_LENGTH_NM
+    ax.axhspan(lo, hi, color="0.9", zorder=0, label=f"paper: regime change l {lo:g}-{hi:g} nm")
     for k in regime.get("per_curve", []):
         ax.axvline(k["x_mid"], color="0.5", ls=":", lw=0.7)
     ax.set_xlabel("sqrt(a_coat) D0  (a_coat in nm$^2$, D0 in 1/nm)")

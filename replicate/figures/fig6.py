@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import paper
 from ..model import Params
 from ..parameters import parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
@@ -33,11 +34,10 @@ KAPPA_RANGE = (21.0, 336.0)  # pN nm
 KAPPAS, QUICK_KAPPAS = (42.0, 84.0, 168.0, 336.0), (42.0, 168.0)
 LAMBDAS, QUICK_LAMBDAS = (0.001, 0.01, 0.02, 0.1), (0.001, 0.01, 0.1)
 SHAPE_KAPPA, SHAPE_LAMBDA = 168.0, 0.01
-#: The paper's brackets of the transition: lambda0 (pN/nm) on decreasing lambda0 at kappa 168
-#: pN nm, and kappa (pN nm) on increasing kappa at lambda0 0.01 pN/nm. Where a curve does not
-#: fold, panels (a, d) show the states at the bracket ends.
-LAMBDA0_BRACKET = (0.017, 0.023)
-KAPPA_BRACKET = (77.7, 88.2)
+#: The paper's brackets of the transition (replicate.paper): lambda0 (pN/nm) on decreasing
+#: lambda0 (kappa unstated; here 168 pN nm), and kappa (pN nm) on increasing kappa at lambda0
+#: 0.01 pN/nm. Where a curve does not fold, panels (a, d) show the states at the bracket ends.
+LAMBDA0_BRACKET, KAPPA_BRACKET = paper.LAMBDA0_BRACKET, paper.KAPPA_BRACKET
 
 
 def compute(cfg: RunConfig) -> FigureData:
