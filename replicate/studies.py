@@ -151,10 +151,12 @@ def fig7_curves(settings: SolverSettings, lambda0_d0: FoldCurve, kappas: Sequenc
         kinds = ("max", "min")  # D0 increasing from the dome: the dome-side fold is a maximum
         for r, kind in zip(pair, kinds, strict=False):
             p = base.with_(kappa=k, d0=r["d0_per_nm"])
+            energy = r["energy_pN_nm"] * k / GRID_KAPPA
             rows.append({"panel": "bc", "kind": "fold", "series": name, "swept": "d0",
-                         **columns(p), "length_nm": r["length_nm"],
-                         "energy_pN_nm": r["energy_pN_nm"] * k / GRID_KAPPA,
-                         "branch": "fold", "extremum": kind})
+                         **columns(p), "length_nm": r["length_nm"], "radius_nm": r["radius_nm"],
+                         "energy_pN_nm": energy, "energy_over_kappa": energy / k,
+                         "branch": "fold", "extremum": kind, "direction": 0,
+                         "converged": True, "restarted": False, "reason": ""})
         folds = [{"param": "d0", "value": r["d0_per_nm"], "length_nm": r["length_nm"],
                   "kind": kind} for r, kind in zip(pair, kinds, strict=False)]
         series.append({"series": name, "panel": "bc", "traced": False,
@@ -180,10 +182,10 @@ def fig7_curves(settings: SolverSettings, lambda0_d0: FoldCurve, kappas: Sequenc
 
 
 def _fold_rows(table: pd.DataFrame, fold: str, lambda0: float) -> list[dict[str, float]]:
-    """Where fold ``fold`` of a lambda0-D0 fold-curve table crosses ``lambda0``: D0, length
-    and energy there (interpolated), one dict per crossing."""
+    """Where fold ``fold`` of a lambda0-D0 fold-curve table crosses ``lambda0``: D0, length,
+    radius and energy there (interpolated), one dict per crossing."""
     cross = {c: crossings(table, fold, "lambda0_pN_per_nm", lambda0, c)
-             for c in ("d0_per_nm", "length_nm", "energy_pN_nm")}
+             for c in ("d0_per_nm", "length_nm", "radius_nm", "energy_pN_nm")}
     return [dict(zip(cross, v, strict=True)) for v in zip(*cross.values(), strict=True)]
 
 

@@ -38,7 +38,11 @@ def compute(cfg: RunConfig) -> FigureData:
     table = ledger.judge_all(src, ledger.CLAIMS)
     findings = ledger.find_all(src)
     out = Path(cfg.out)
+    # every table as the writer will take it (it refuses NaN in converged rows) before any
+    # file beside the set is written
     claims_csv, findings_csv = output.csv_text(table), output.csv_text(findings)
+    for extra in src.tables.values():
+        output.csv_text(extra, SPEC.sparse_columns)
     written = {FINDINGS_CSV: findings_csv,
                CLAIMS_MD: ledger.claims_markdown(output.read_csv_text(claims_csv),
                                                  output.read_csv_text(findings_csv))}
@@ -86,7 +90,7 @@ def plot(data: FigureData):
     groups = [f for f in ledger.FIGURES if f in set(t["figure"])]
     fig, axes = output.figure(1, 2, (10.0, 0.32 * len(groups) + 1.6))
     y = np.arange(len(groups))[::-1]
-    for ax, model in zip(axes[0], ledger.MODELS, strict=True):
+    for i, (ax, model) in enumerate(zip(axes[0], ledger.MODELS, strict=True)):
         left = np.zeros(len(groups))
         for v in ledger.VERDICTS:
             n = np.array([int(((t["figure"] == g) & (t[f"verdict_{model}"] == v)).sum())
@@ -94,20 +98,18 @@ def plot(data: FigureData):
             ax.barh(y, n, left=left, color=COLORS[v], label=v.replace("_", " "), height=0.7)
             left += n
         total = {v: int((t[f"verdict_{model}"] == v).sum()) for v in ledger.VERDICTS}
-        ax.set_title(f"{model}: " + ", ".join(f"{n} {v.replace('_', ' ')}" for v, n in
-                                              total.items()), fontsize=9)
+        ax.set_title(f"({'ab'[i]}) {model}: " + ", ".join(
+            f"{n} {v.replace('_', ' ')}" for v, n in total.items()), loc="left", fontsize=9)
         ax.set_yticks(y, groups, fontsize=8)
         ax.set_xlabel("claims of the paper")
         ax.set_xlim(0, left.max() + 1)
         ax.xaxis.get_major_locator().set_params(integer=True)
     axes[0, 1].set_yticklabels([])
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8,
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=8,
                frameon=False)
     fig.suptitle(f"The paper's {len(t)} claims judged per model (data/claims.csv, "
                  "data/claims.md)", fontsize=10)
-    fig.subplots_adjust(bottom=0.18 if len(groups) < 10 else 0.11, top=0.9, wspace=0.06,
-                        left=0.1, right=0.98)
     return fig
 
 

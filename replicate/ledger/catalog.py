@@ -546,8 +546,10 @@ CLAIMS: tuple[Claim, ...] = (
         "In the tension-rigidity plane a higher rigidity has a higher bending energy.",
         "increasing", "trend", ("high bending rigidity has high bending energy",),
         conditions="Fig 8 (a), coat 37,700, D0 0.015; along each lambda0", chosen=_FIG8_GRID,
-        quantity="energy_pN_nm vs kappa_pN_nm per lambda0",
-        note="The panel shows E/kappa (389); the statement is about E."),
+        quantity="energy_pN_nm at the highest vs the lowest kappa, per lambda0",
+        note="Rule: along every lambda0 line E is higher at the highest kappa than at the "
+             "lowest (the statement compares high and low rigidity). The panel shows E/kappa "
+             "(389); the statement is about E."),
     Claim(
         "fig8a-energy-vs-tension", "Fig 8", "413",
         "Increasing the tension lowers the bending energy for every rigidity.",

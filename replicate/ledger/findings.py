@@ -137,11 +137,12 @@ def _domain(r: Reader) -> str:
 
 
 def _derenyi(r: Reader) -> str:
-    recs = r.json("landscape", f"derenyi[model={r.model}]", many=True)
-    dev = [abs(d["relative_to_tube_tension"]) for d in recs]
-    ratio = [d["force_pN"] / d["derenyi_tube_tension_pN"] for d in recs]
-    return (f"a bare membrane pulled into a tube: force / 2 pi sqrt(2 kappa lambda_tube) = "
-            f"{min(ratio):.4g} ... {max(ratio):.4g} (largest deviation {max(dev):.1e})")
+    # data/landscape.json is the variational run, its Derenyi check covers both models
+    recs = Reader(r.src, "variational", r.evidence).json(
+        "landscape", f"derenyi[model={r.model}]", many=True)
+    dev = [d["relative_to_tube_tension"] for d in recs]
+    return (f"a bare membrane pulled into a tube: force / 2 pi sqrt(2 kappa lambda_tube) - 1 = "
+            f"{min(dev):+.2g} ... {max(dev):+.2g} (the tension the tube feels)")
 
 
 def _scaling(r: Reader) -> str:

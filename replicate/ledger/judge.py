@@ -28,8 +28,8 @@ COLUMNS = ("claim_id", "figure", "kind", "paper_lines", "claim", "paper_value", 
            "verdict_variational", "evidence", "note")
 
 #: The claims whose verdicts most change the paper's conclusions, in order (README, sidecar).
-HEADLINE = ("sig-energy-minimising-shapes", "title-snapthrough-governs", "fig6-lambda0-bracket",
-            "fig6b-discontinuity-every-kappa", "radius-falls-with-tension",
+HEADLINE = ("sig-energy-minimising-shapes", "title-snapthrough-governs",
+            "abs-abrupt-dome-to-tube", "fig6-lambda0-bracket", "radius-falls-with-tension",
             "methods-domain-size")
 
 

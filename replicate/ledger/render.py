@@ -64,10 +64,14 @@ def readme_section(claims: pd.DataFrame, findings: pd.DataFrame) -> str:
                    ([f"`{cid}`", rows[cid].paper_lines, rows[cid].paper_value,
                      *_verdicts(rows[cid])] for cid in HEADLINE if cid in rows))
     inc = claims[claims["kind"] == "inconsistency"]
-    lines += ["", "The paper against itself (kind `inconsistency`; the value says which side "
-                  "the data take, `not_testable` where it is about the paper's inputs):", ""]
-    lines += table(["inconsistency", "lines", "published", "variational"],
-                   ([f"`{r.claim_id}`", r.paper_lines, *_verdicts(r)]
+    lines += ["", "The paper against itself (kind `inconsistency`: each statement judged, the "
+                  "value says which side the data take; where the statements are about the "
+                  "paper's inputs, what the project follows):", ""]
+    lines += table(["inconsistency", "lines", "the statements", "published", "variational"],
+                   ([f"`{r.claim_id}`", r.paper_lines, r.paper_value,
+                     *(_verdicts(r) if r.project_choice == "-" or r.verdict_published !=
+                       "not_testable" else (f"not_testable; the project follows: "
+                                            f"{cell(r.project_choice)}", "(same)"))]
                     for r in inc.itertuples()))
     lines += ["", "**The project's own findings** (`data/findings.csv`; results the paper does "
                   "not claim, not counted above):", ""]

@@ -103,7 +103,7 @@ def trend_reading(plane: str, y: str, along: str, by: str, direction: str,
 
 
 register("fig8a-energy-vs-kappa", trend_reading("lambda0_kappa", "energy_pN_nm", "kappa_pN_nm",
-                                                "lambda0_pN_per_nm", "increasing"))
+                                                "lambda0_pN_per_nm", "increasing", ends=True))
 register("fig8a-energy-vs-tension", trend_reading("lambda0_kappa", "energy_pN_nm",
                                                   "lambda0_pN_per_nm", "kappa_pN_nm",
                                                   "decreasing"))
@@ -131,6 +131,9 @@ def _length_coat_d0(r: Reader) -> tuple[str, Judgement]:
 
 @reading("fig8-max-energy")
 def _max_energy(r: Reader) -> tuple[str, Judgement]:
+    if not r.published:
+        raise Missing("the variational model's planes are sampled on the lines of the Fig 3 "
+                      "grid only, not at their corners, where E is largest")
     named, text = [], []
     tol = threshold("round_number")
     for plane, want in paper.FIG8_MAX_ENERGY_PN_NM.items():
@@ -248,11 +251,28 @@ def line_folds(r: Reader, plane: str) -> list[bool]:
     return out
 
 
+def grid_steps(r: Reader, plane: str) -> str:
+    """What the natural sweeps of a plane's lines without a fold show (published): the largest
+    length step between neighbouring grid points on each, as a range over the lines."""
+    t = r.csv("fig8", "folds", ["plane", "line", "kind"], f"plane == '{plane}'")
+    t = t[t["plane"] == plane]
+    smooth = [k for k, g in t.groupby("line") if not g["kind"].str.startswith("fold").any()]
+    x, _ = PLANES[plane]
+    pts = r.csv("fig8", "", ["plane", "line", x, "length_nm"], f"plane == '{plane}'")
+    pts = pts[(pts["plane"] == plane) & pts["line"].isin(smooth)]
+    steps = [float(np.abs(np.diff(g.sort_values(x)["length_nm"].to_numpy())).max())
+             for _, g in pts.groupby("line") if len(g) > 1]
+    if not steps:
+        return ""
+    return (f"; on the {len(steps)} lines without a fold a natural sweep's largest step "
+            f"between grid points is {min(steps):.0f}-{max(steps):.0f} nm")
+
+
 def fold_share(plane: str) -> ReadingFn:
     def fn(r: Reader) -> tuple[str, Judgement]:
         found = line_folds(r, plane)
-        return (f"{sum(found)} of {len(found)} lines with a transition fold",
-                fold(found, "lines"))
+        text = f"{sum(found)} of {len(found)} lines with a transition fold"
+        return text + (grid_steps(r, plane) if r.published else ""), fold(found, "lines")
 
     return fn
 
@@ -269,7 +289,8 @@ def lambda0_kappa_smooth(r: Reader) -> tuple[str, Judgement]:
     if r.published:
         spread = r.json("fig8", "planes/lambda0_kappa/transition_lambda0_over_kappa_per_nm2/"
                                 "rel_spread")
-        text += f"; the steepest points lie on lambda0/kappa = const (spread {spread:.1g})"
+        text += (f"; the steepest points lie on lambda0/kappa = const (spread {spread:.1g})"
+                 + grid_steps(r, "lambda0_kappa"))
     else:
         text += "; folds on lines lambda0/kappa = const (scaling)"
     return text, continuous(found, "lines")

@@ -82,8 +82,8 @@ def natural_sweep(r: Reader, name: str, s: dict[str, Any]) -> str:
     if x.size > 1:
         slope = np.abs(np.diff(y) / np.diff(x))
         k = int(np.nanargmax(slope))
-        parts.append(f"steepest traced |dl/d{q.symbol}| {slope[k]:.3g} nm per {q.unit} at "
-                     f"{0.5 * (x[k] + x[k + 1]):.4g}")
+        parts.append(f"the traced curve's steepest slope {slope[k]:.3g} nm per {q.unit} at "
+                     f"{q.symbol} {0.5 * (x[k] + x[k + 1]):.4g}")
     return "; ".join(parts) or "no sweep"
 
 
@@ -156,13 +156,17 @@ def energy_change(r: Reader, name: str, s: dict[str, Any]) -> tuple[float, str]:
             f"sweep step {jump['value_before']:.4g} -> {jump['value_after']:.4g}")
 
 
+#: Behaviours of a curve that has a dome-to-tube transition in its range.
+TRANSITIONS = ("snapthrough", "continuous")
+
+
 def drop_reading(name: str, panel: str, fixed: float | None = None) -> ReadingFn:
     """Reading: E falls across the transition of each series of ``panel`` (or the one at
     ``fixed``)."""
 
     def fn(r: Reader) -> tuple[str, Judgement]:
         ss = series(r, name, panel) if fixed is None else [one_series(r, name, panel, fixed)]
-        ss = [s for s in ss if s.get("transition") or s.get("sweep_jump")]
+        ss = [s for s in ss if s["behaviour"] in TRANSITIONS]
         untraced = [_label(s) for s in ss if not s.get("traced", True)]
         ss = [s for s in ss if s.get("traced", True)]
         if not ss:
@@ -254,6 +258,8 @@ def shapes_reading(name: str, keys: dict[str, str]) -> ReadingFn:
     def fn(r: Reader) -> tuple[str, Judgement]:
         named, text = [], []
         for panel, key in keys.items():
+            behaviour = r.json(name, f"{key}/behaviour")
+            named.append((f"({panel}) a transition in range", behaviour in TRANSITIONS))
             roles = {s["role"]: s for s in r.json(name, f"{key}/shapes[*]", many=True)}
             for role, want in (("before", False), ("after", True)):
                 s = roles.get(role)
