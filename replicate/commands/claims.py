@@ -98,7 +98,7 @@ def plot(data: FigureData):
             ax.barh(y, n, left=left, color=COLORS[v], label=v.replace("_", " "), height=0.7)
             left += n
         total = {v: int((t[f"verdict_{model}"] == v).sum()) for v in ledger.VERDICTS}
-        ax.set_title(f"({'ab'[i]}) {model}: " + ", ".join(
+        ax.set_title(f"({'ab'[i]}) {model}\n" + ", ".join(
             f"{n} {v.replace('_', ' ')}" for v, n in total.items()), loc="left", fontsize=9)
         ax.set_yticks(y, groups, fontsize=8)
         ax.set_xlabel("claims of the paper")

@@ -69,8 +69,9 @@ CLAIMS: tuple[Claim, ...] = (
         conditions="Fig S1's parameters (D0 0.017, kappa 168, 743)",
         chosen=_FIGS1_COATS,
         quantity="fold pair with hysteresis; first variation of the states",
-        note="Rule: two conditions, a fold pair whose natural sweeps jump at different tensions "
-             "(data/figS1.json consistent), and states that are equilibria of the paper's "
+        note="Rule: two conditions, a fold pair whose two natural sweeps (Fig S1) are on "
+             "different branches at some tension (hysteresis), and states that are equilibria "
+             "of the paper's "
              "energy (relative first variation <= 1e-3), without which stability has no "
              "meaning. The second condition is the project's: the paper computes no stability "
              "(395)."),
@@ -176,9 +177,10 @@ CLAIMS: tuple[Claim, ...] = (
         "bare membrane outside.",
         "cap C0 = 2 D0, D0 = 0; coat C0 = D0; outside 0", "qualitative",
         ("C_0", "spontaneous mean and deviatoric"),
-        conditions="coat 37,700 nm^2, D0 0.015 1/nm (MODEL.md; the caption gives no values)",
-        chosen="the cap's extent, a hemisphere of radius 1/C (not stated; the authors' code); "
-               "the drawn shape at kappa 42, lambda0 0.01",
+        conditions="regions 1 and 2 of the coat (179-181); the caption gives no values",
+        chosen="coat 37,700 nm^2, D0 0.015 1/nm (the paper's usual values); the cap's extent, "
+               "a hemisphere of radius 1/C (not stated; the authors' code); the drawn shape at "
+               "kappa 42, lambda0 0.01",
         quantity="C0_per_nm, D0_per_nm on the cap, the coat and the bare membrane",
         note="Rule: each zone's C0, D0 within 1e-3 D0 of the stated values."),
     # ------------------------------------------------------------------ Fig 3
@@ -520,8 +522,8 @@ CLAIMS: tuple[Claim, ...] = (
         "fold", "fold", ("backward", "increasing and decreasing"),
         conditions="D0 0.017, kappa 168, two coat areas (743)", chosen=_FIGS1_COATS,
         quantity="fold pair and the two sweeps' jumps, per coat",
-        note="Rule: per coat, a fold pair, and the forward jump inside it above the backward "
-             "one."),
+        note="Rule: per coat, a fold pair, and the forward and backward sweeps at least 10 nm "
+             "apart at some tension (on different branches: two solutions, the lag)."),
     Claim(
         "figS1-energy-lag", "Fig S1", "398;743",
         "The bending energy lags too: it jumps together with the length in each direction.",

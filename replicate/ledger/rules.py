@@ -36,6 +36,8 @@ THRESHOLDS: dict[str, tuple[float, str]] = {
     "first_variation": (1e-3, "relative first variation <= 1e-3 (10x the default solver "
                               "tolerance): an equilibrium of the energy"),
     "domain_size": (0.01, "tube length changes by <= 1 % per doubling of the domain"),
+    "two_solutions_nm": (10.0, "forward and backward sweeps on different branches at one "
+                               "tension: lengths >= 10 nm apart (branches differ by 40+ nm)"),
     "energy_jump": (10.0, "|dE| at the length jump >= 10x the median |dE| between neighbours"),
     "profile": (1e-3, "coat profile within 1e-3 of the stated value (relative to D0)"),
     "round_number": (0.25, "a round number the paper gives with 'about', 'as high as': "

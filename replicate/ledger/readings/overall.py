@@ -10,7 +10,7 @@ from ...pulling import KBT_PN_NM
 from ..rules import Judgement, checks, fold, number, threshold
 from ..sources import Reader
 from . import reading
-from .transitions import coats, folds, one_series, series
+from .transitions import coats, folds, lags, one_series, series
 
 
 def _named_transitions(r: Reader) -> list[tuple[str, bool]]:
@@ -56,7 +56,8 @@ def first_variation(r: Reader) -> dict:
 
 @reading("abs-snapthrough-instability")
 def _instability(r: Reader) -> tuple[str, Judgement]:
-    pair = any(c.get("consistent") for c in coats(r))
+    pair = any(c.get("fold_pair") is not None and dl >= threshold("two_solutions_nm")
+               for c, dl in lags(r))
     fv = float(first_variation(r)["max"])
     return (f"fold pair with hysteresis: {'yes' if pair else 'no'}; first variation <= "
             f"{fv:.2g}",

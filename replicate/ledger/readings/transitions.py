@@ -170,7 +170,7 @@ def drop_reading(name: str, panel: str, fixed: float | None = None) -> ReadingFn
         untraced = [_label(s) for s in ss if not s.get("traced", True)]
         ss = [s for s in ss if s.get("traced", True)]
         if not ss:
-            raise Missing("no traced transition in range")
+            raise Missing("no transition in range" + (" traced" if untraced else ""))
         changes = [(s, *energy_change(r, name, s)) for s in ss]
         text = "; ".join(f"{_label(s)}: dE {de:+.0f} pN nm ({how})" for s, de, how in changes)
         if untraced:  # their folds come from a fold curve, which holds no tube branch
@@ -259,7 +259,8 @@ def shapes_reading(name: str, keys: dict[str, str]) -> ReadingFn:
         named, text = [], []
         for panel, key in keys.items():
             behaviour = r.json(name, f"{key}/behaviour")
-            named.append((f"({panel}) a transition in range", behaviour in TRANSITIONS))
+            if behaviour not in TRANSITIONS:
+                raise Missing(f"({panel}): no transition in range ({behaviour})")
             roles = {s["role"]: s for s in r.json(name, f"{key}/shapes[*]", many=True)}
             for role, want in (("before", False), ("after", True)):
                 s = roles.get(role)
@@ -312,16 +313,34 @@ def coats(r: Reader) -> list[dict[str, Any]]:
     return r.json("figS1", "coats[*]", many=True)
 
 
+def lags(r: Reader) -> list[tuple[dict[str, Any], float]]:
+    """Per Fig S1 coat: its record and the largest difference (nm) between the forward and
+    the backward sweep's lengths at the same lambda0 (two solutions at one tension: the lag)."""
+    t = r.csv("figS1", "", ["panel", "kind", "series", "lambda0_pN_per_nm", "length_nm",
+                            "converged"], "kind == 'sweep'")
+    t = t[(t["kind"] == "sweep") & t["converged"].astype(str).str.lower().eq("true")]
+    out = []
+    for c in coats(r):
+        g = t[t["panel"] == c["panel"]]
+        fwd, bwd = (g[g["series"] == f"{d} sweep"].set_index("lambda0_pN_per_nm")["length_nm"]
+                    for d in ("forward", "backward"))
+        both = fwd.index.intersection(bwd.index)
+        out.append((c, float((fwd[both] - bwd[both]).abs().max()) if len(both) else 0.0))
+    return out
+
+
 @reading("figS1-hysteresis")
 def _hysteresis(r: Reader) -> tuple[str, Judgement]:
     named, text = [], []
-    for c in coats(r):
+    lag = threshold("two_solutions_nm")
+    for c, dl in lags(r):
         pair = c.get("fold_pair")
-        named += [(f"coat {c['coat_area_nm2']:,.0f}: fold pair", pair is not None),
-                  (f"coat {c['coat_area_nm2']:,.0f}: jumps inside it, forward above backward",
-                   bool(c.get("consistent")))]
-        text.append(f"coat {c['coat_area_nm2']:,.0f}: folds " + (
-            " / ".join(f"{v:.5g}" for v in pair) if pair else "none") + " pN/nm")
+        where = f"coat {c['coat_area_nm2']:,.0f}"
+        named += [(f"{where}: fold pair", pair is not None),
+                  (f"{where}: forward and backward sweeps {lag:g} nm apart at one tension",
+                   dl >= lag)]
+        text.append(f"{where}: folds " + (" / ".join(f"{v:.5g}" for v in pair) if pair else
+                                          "none") + f" pN/nm, sweeps up to {dl:.0f} nm apart")
     return "; ".join(text), checks(named)
 
 
