@@ -54,13 +54,22 @@ def _trapz(f: np.ndarray, a: np.ndarray) -> np.ndarray:
     return np.sum(0.5 * (f[..., 1:] + f[..., :-1]) * np.diff(a), axis=-1)
 
 
+def _excess(sol: Solution) -> float:
+    """(A - pi R^2) / (2 pi R0^2): the membrane area not covering the frame (dimensionless)."""
+    return sol.dimensionless.a_total - 0.5 * float(sol.y[model.R, -1]) ** 2
+
+
+def excess_area_nm2(sol: Solution) -> float:
+    """A - pi R^2 (nm^2), R the edge radius: the area the tension works on; at fixed tip height
+    it is dG/dlambda0 along states stationary at that height (docs/thermal.md)."""
+    return 2.0 * np.pi * sol.params.r0**2 * _excess(sol)
+
+
 def grand_potential_pN_nm(sol: Solution) -> float:
     """Energy under tension control, G = E + lambda0 (A - pi R^2) with R the edge radius (pN nm):
     bending energy plus the work against the boundary tension (its Maxwell construction uses G).
     """
-    d = sol.dimensionless
-    excess = d.a_total - 0.5 * float(sol.y[model.R, -1]) ** 2  # (A - pi R^2) / (2 pi R0^2)
-    return sol.energy_pN_nm + 2.0 * np.pi * sol.params.kappa * d.lam * excess
+    return sol.energy_pN_nm + 2.0 * np.pi * sol.params.kappa * sol.dimensionless.lam * _excess(sol)
 
 
 def bump(a1: float, a2: float) -> Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]:

@@ -199,6 +199,18 @@ def trace_pulled(family: PullFamily, start: Solution, to_nm: float, step_nm: flo
     return states if sign > 0 else states[::-1]
 
 
+def trace_between(family: PullFamily, start: Solution, l_lo_nm: float, l_hi_nm: float,
+                  step_nm: float = 2.0, max_step_nm: float = 8.0) -> list[Solution]:
+    """Force-controlled states over exactly [l_lo_nm, l_hi_nm] (nm), ordered by l: solved at
+    the tip height of ``start`` (any nearby state; clamped into the range), then traced down and
+    up from there (:func:`trace_pulled`)."""
+    l0 = min(max(start.length_nm, l_lo_nm), l_hi_nm)
+    first = family.solve_at_height(l0, start)
+    down = trace_pulled(family, first, l_lo_nm, step_nm, max_step_nm)
+    up = trace_pulled(family, first, l_hi_nm, step_nm, max_step_nm)
+    return down[:-1] + up
+
+
 # ---------------------------------------------------------------- zeros of f: the free states
 
 
@@ -478,11 +490,7 @@ def landscape(params: Params, l_lo_nm: float, l_hi_nm: float,
     family = PullFamily(params, settings, edge)
     if start is None:
         start, free_start = equilibrium(params, settings=settings), True
-    l0 = min(max(start.length_nm, l_lo_nm), l_hi_nm)
-    first = family.solve_at_height(l0, start)
-    down = trace_pulled(family, first, l_lo_nm, step_nm, max_step_nm)
-    up = trace_pulled(family, first, l_hi_nm, step_nm, max_step_nm)
-    points = down[:-1] + up
+    points = trace_between(family, start, l_lo_nm, l_hi_nm, step_nm, max_step_nm)
     zeros = zeros_of(family, points, known=[start.length_nm] if free_start else [])
     barrier = None
     if [z.kind for z in zeros] == ["dome", "saddle", "tube"]:

@@ -20,9 +20,9 @@ from .pipeline import FigureSpec
 MODULES: list[str] = [
     "figures.fig2", "figures.fig3", "figures.fig4", "figures.fig5", "figures.fig6",
     "figures.fig7", "figures.fig8", "figures.figs1", "figures.models",
-    "commands.landscape", "commands.claims", "commands.solve", "commands.pull",
-    "commands.continue_", "commands.folds", "commands.crosscheck", "commands.accuracy",
-    "commands.stress",
+    "commands.landscape", "commands.thermal", "commands.claims", "commands.solve",
+    "commands.pull", "commands.continue_", "commands.folds", "commands.crosscheck",
+    "commands.accuracy", "commands.stress",
 ]
 
 

@@ -19,6 +19,7 @@ condition throughout (docs/landscape.md).
 
 from __future__ import annotations
 
+import functools
 import time
 
 import numpy as np
@@ -74,14 +75,22 @@ def _fit_exponent(x: list[float], y: list[float]) -> float | None:
     return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0]) if ok.sum() >= 3 else None
 
 
+@functools.lru_cache(maxsize=8)
+def lambda0_curve(model: str, kappa: float, settings: SolverSettings) -> CurveAnalysis:
+    """The traced lambda0 curve of these conditions at ``kappa`` over LAMBDA_RANGE (scaled by
+    kappa / 168). Kept for the process: ``thermal`` draws the same curve after ``landscape``
+    in ``replicate all``, and a curve is a frozen record nobody changes."""
+    scale = kappa / KAPPA
+    return membrane.curve(_conditions(model, kappa), "lambda0", LAMBDA_RANGE[0] * scale,
+                          LAMBDA_RANGE[1] * scale, settings)
+
+
 def barrier_series(model: str, kappa: float, fractions, settings: SolverSettings
                    ) -> tuple[list[dict], dict, CurveAnalysis]:
     """Barrier rows across the bistable window at ``kappa``, the window's summary and the
     traced lambda0 curve."""
     t0 = time.perf_counter()
-    scale = kappa / KAPPA
-    an = membrane.curve(_conditions(model, kappa), "lambda0", LAMBDA_RANGE[0] * scale,
-                        LAMBDA_RANGE[1] * scale, settings)
+    an = lambda0_curve(model, kappa, settings)
     info = {"kappa_pN_nm": kappa, "folds": [{"lambda0_pN_per_nm": f.value,
                                              "length_nm": f.height} for f in an.folds],
             "bistable": list(an.bistable) if an.bistable else None, "maxwell": an.maxwell}
