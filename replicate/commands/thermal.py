@@ -353,13 +353,16 @@ SPEC = FigureSpec(
             "at which they reach 10 and 20 kBT (kappa 168 and 42).",
     compute=compute,
     plot=plot,
-    accuracy="Halving the trace step (8 -> 4 nm) changes <l> and sigma_l by < 5e-3 nm, the "
-             "tube-side probability by < 1e-3 and barriers by < 1e-3 kBT; halving the l grid "
-             "by < 1e-5; the lambda0 interpolation agrees with a direct trace to < 1e-3 in the "
-             "probability (docs/thermal.md).",
+    accuracy="Halving the trace step (8 -> 4 nm) changes <l> by 2e-3 nm, sigma_l by 6e-4 nm, "
+             "the tube-side probability by 4e-4 and barriers by 3e-4 kBT (Maxwell point); "
+             "halving the l grid changes the probability by <= 6e-6; the lambda0 "
+             "interpolation agrees with direct traces to <= 2.4e-4 in the probability and "
+             "6e-4 kBT in the barriers; barriers agree with the landscape's refined ones to "
+             "1e-3 kBT (docs/thermal.md).",
     options=(Option("temperature", "float", BODY_TEMPERATURE_K,
-                    "Temperature (K) of the Boltzmann distribution of the tip height.",
-                    bounds=(50.0, 1000.0)),),
+                    "Temperature (K) of the Boltzmann distribution of the tip height (above "
+                    "about 400 K the lower tail at kappa 42 no longer fits above l = 0).",
+                    bounds=(50.0, 400.0)),),
     sparse=SPARSE,
     report=report,
 )
