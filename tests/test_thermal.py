@@ -252,9 +252,9 @@ def test_thermal_command_writes_its_set(tmp_path):
     for k in ("168", "42"):
         assert 0 < v[f"kappa{k}_width_10_90_over_window"]
         assert 0.3 < v[f"kappa{k}_maxwell_tube_probability"] < 0.7
-        sampled = v[f"kappa{k}_maxwell_barrier_sampled_kBT"]
-        assert sampled[0] == pytest.approx(v[f"kappa{k}_maxwell_barrier_dome_saddle_kBT"],
-                                           abs=5e-3)
+        for side in ("dome", "tube"):  # read off the samples and from the refined zeros
+            assert v[f"kappa{k}_maxwell_barrier_{side}_saddle_sampled_kBT"] == pytest.approx(
+                v[f"kappa{k}_maxwell_barrier_{side}_saddle_kBT"], abs=5e-3)
     # barriers scale with kappa: the kappa for 20 kBT is twice that for 10 kBT
     assert v["kappa_largest_barrier_20_kBT_pN_nm"] == pytest.approx(
         2 * v["kappa_largest_barrier_10_kBT_pN_nm"])

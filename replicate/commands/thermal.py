@@ -17,8 +17,6 @@ Tables: ``data/thermal.csv`` (per kappa and lambda0), ``_density`` (p(l) of pane
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pandas as pd
 
@@ -184,7 +182,8 @@ def verdict(an: CurveAnalysis, paths: dict[float, ThermalPath], maxwell_states: 
                 k + "maxwell_distance_over_sigma_sum": distance / (sig_d + sig_t),
                 k + "maxwell_barrier_dome_saddle_kBT": refined["dome"] * scale / kbt,
                 k + "maxwell_barrier_tube_saddle_kBT": refined["tube"] * scale / kbt,
-                k + "maxwell_barrier_sampled_kBT": [m.dome.depth_kBT, m.tube.depth_kBT]}
+                k + "maxwell_barrier_dome_saddle_sampled_kBT": m.dome.depth_kBT,
+                k + "maxwell_barrier_tube_saddle_sampled_kBT": m.tube.depth_kBT}
         upper, lower = path.at(hi), path.at(lo)  # at the folds: the largest barriers
         out |= {k + "upper_fold_barrier_dome_saddle_kBT": upper.dome.depth_kBT,
                 k + "lower_fold_barrier_tube_saddle_kBT": lower.tube.depth_kBT,
@@ -205,7 +204,6 @@ def compute(cfg: RunConfig) -> FigureData:
     temperature = float(cfg.options.get("temperature") or BODY_TEMPERATURE_K)
     kbt = kbt_pN_nm(temperature)
     settings, model = cfg.settings, cfg.model
-    t0 = time.perf_counter()
     an = lambda0_curve(model, KAPPA, settings)
     if an.bistable is None or len(an.folds) < 2 or an.maxwell is None:
         raise FigureError("the lambda0 curve does not fold: no bistable window")
@@ -224,8 +222,9 @@ def compute(cfg: RunConfig) -> FigureData:
     n = QUICK_N_FRACTIONS if cfg.quick else N_FRACTIONS
     grid = np.linspace(fractions[0], fractions[-1], n)
     rows, density = [], []
-    with progress.stage("distributions", total=len(KAPPAS), unit="kappa"):
+    with progress.stage("distributions", total=len(KAPPAS), unit="kappa") as line:
         for kappa, path in paths.items():
+            line.show(f"kappa = {kappa:g} pN nm")
             scale = kappa / KAPPA
             lams = sorted({*(_lambda0(an, f, kappa) for f in grid), *(x * scale for x in traced)})
             exact = {x * scale for x in traced}
@@ -233,6 +232,7 @@ def compute(cfg: RunConfig) -> FigureData:
             for at, frac in DENSITY_AT:
                 lam = an.maxwell if frac is None else _lambda0(an, frac)
                 density += density_rows(an, path, lam * scale, at)
+            line.advance()
     table = pd.DataFrame(rows)
     meta = {
         "conditions": {"coat_area_nm2": COAT, "d0_per_nm": D0[model], "model": model,
@@ -255,7 +255,6 @@ def compute(cfg: RunConfig) -> FigureData:
                     "n_points": len(t.states), "seconds": t.seconds} for t in traces],
         "maxwell_free_states": free,
         "verdict": verdict(an, paths, free, temperature, kbt),
-        "seconds_compute": time.perf_counter() - t0,
     }
     tail = meta["grid"]["largest_tail_ratio"]
     if tail > TAIL_RATIO:
