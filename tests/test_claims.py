@@ -230,16 +230,18 @@ def test_findings_are_apart_from_the_claims(quick_all, table):
 
 
 def test_a_thermal_record_becomes_findings(tmp_path):
-    """When data/thermal.json exists its ``verdict`` numbers are findings rows."""
+    """When data/thermal.json exists its ``verdict`` numbers are findings rows; without it the
+    rows say so."""
+    verdict = {f"kappa{k}_{key}": v for k in (168, 42) for key, v in (
+        ("width_10_90_pN_per_nm", 0.00123), ("width_10_90_over_window", 0.46),
+        ("window_width_pN_per_nm", 0.0048))}
     (tmp_path / "data").mkdir()
-    (tmp_path / "data" / "thermal.json").write_text(json.dumps(
-        {"outputs": {}, "verdict": {"width_10_90_lambda0_pN_per_nm": 0.00123,
-                                    "kappa_barrier_10_kBT_pN_nm": 290.0}}))
-    src = ledger.Sources(RunConfig(out=tmp_path))
-    fn = next(fn for fid, _, fn in ledger.FINDINGS if fid == "thermal")
-    (row,) = fn(src)
-    assert "0.00123" in row.value and "290" in row.value
-    assert row.evidence == ("data/thermal.json: verdict",)
+    (tmp_path / "data" / "thermal.json").write_text(json.dumps({"outputs": {},
+                                                                "verdict": verdict}))
+    fn = next(fn for fid, _, fn in ledger.FINDINGS if fid == "thermal-width")
+    (row,) = fn(ledger.Sources(RunConfig(out=tmp_path)))
+    assert "0.00123 pN/nm" in row.value and "0.46 x" in row.value
+    assert "data/thermal.json: verdict/kappa168_width_10_90_pN_per_nm" in row.evidence
     (missing,) = fn(ledger.Sources(RunConfig(out=tmp_path / "none")))
     assert missing.value.startswith("not available")
 

@@ -4,8 +4,10 @@ The barrier in k_BT (the paper computes no barrier: its "energy landscape" is E 
 a parameter), each model's first variation, the cusp where the published folds are born, the
 AUTO-07p cross-check, the domain-size sensitivity, the Derenyi plateau, the lambda-tilde
 scaling, the Maxwell point, what the two brackets of Fig 6 imply for kappa, and, where
-``replicate thermal`` has run, its verdict. One :class:`Finding` per (finding, model), the
-table ``data/findings.csv`` (:data:`COLUMNS`); the claims table holds none of them.
+``replicate thermal`` has run, its verdict (10-90 % width against the bistable window, sigma_l
+against the dome-tube distance, the Maxwell-point barrier, the kappa for 10 and 20 kBT). One
+:class:`Finding` per (finding, model), the table ``data/findings.csv`` (:data:`COLUMNS`); the
+claims table holds none of them.
 
 A finding whose output is absent (``replicate crosscheck`` needs AUTO-07p; the ledger never
 makes the optional outputs) says so in its value.
@@ -169,13 +171,42 @@ def _radius_tension(r: Reader) -> str:
             f"against {dev['boundary']:.2g} with lambda0")
 
 
-def _thermal(r: Reader) -> str:
-    verdict = r.json("thermal", "verdict")
-    return "; ".join(f"{k.replace('_', ' ')} {_number(v)}" for k, v in verdict.items())
+def _thermal(r: Reader, key: str) -> float:
+    """One number of data/thermal.json's verdict (``replicate thermal``, at 310 K)."""
+    return float(r.json("thermal", f"verdict/{key}"))
 
 
-def _number(v: object) -> str:
-    return f"{v:.4g}" if isinstance(v, float) else str(v)
+def _thermal_width(r: Reader) -> str:
+    parts = [f"kappa {k}: {_thermal(r, f'kappa{k}_width_10_90_pN_per_nm'):.3g} pN/nm, "
+             f"{_thermal(r, f'kappa{k}_width_10_90_over_window'):.2f} x the bistable window "
+             f"{_thermal(r, f'kappa{k}_window_width_pN_per_nm'):.3g}" for k in (168, 42)]
+    return "the tube-side probability goes from 10 % to 90 % over lambda0 " + "; ".join(parts)
+
+
+def _thermal_sigma(r: Reader) -> str:
+    d = _thermal(r, "maxwell_dome_tube_distance_nm")
+    parts = [f"kappa {k}: dome {_thermal(r, f'kappa{k}_maxwell_dome_std_length_nm'):.1f}, tube "
+             f"{_thermal(r, f'kappa{k}_maxwell_tube_std_length_nm'):.1f} nm (distance / "
+             f"(sum) {_thermal(r, f'kappa{k}_maxwell_distance_over_sigma_sum'):.2f})"
+             for k in (168, 42)]
+    return f"at the Maxwell point sigma_l against the dome-tube distance {d:.1f} nm: " + \
+        "; ".join(parts)
+
+
+def _thermal_barrier(r: Reader) -> str:
+    parts = [f"kappa {k}: {_thermal(r, f'kappa{k}_maxwell_barrier_dome_saddle_kBT'):.2f} kBT "
+             f"(largest in the window {_thermal(r, f'kappa{k}_largest_barrier_kBT'):.2f})"
+             for k in (168, 42)]
+    return "the barrier at the Maxwell point (310 K): " + "; ".join(parts)
+
+
+def _thermal_kappa(r: Reader) -> str:
+    return ("the largest barrier reaches 10 / 20 kBT at kappa "
+            f"{_thermal(r, 'kappa_largest_barrier_10_kBT_pN_nm'):.0f} / "
+            f"{_thermal(r, 'kappa_largest_barrier_20_kBT_pN_nm'):.0f} pN nm, the Maxwell-point "
+            f"barrier at {_thermal(r, 'kappa_maxwell_barrier_10_kBT_pN_nm'):.0f} / "
+            f"{_thermal(r, 'kappa_maxwell_barrier_20_kBT_pN_nm'):.0f} (barriers scale with kappa "
+            "at equal lambda0 R0^2 / kappa; Table 2 ends at 336)")
 
 
 def bracket_kappa_range() -> tuple[float, float]:
@@ -209,8 +240,14 @@ _register("lambda-tilde-scaling", "the lambda-tilde scaling", _scaling, ("publis
 _register("radius-tube-tension", "the radius and the tension inside the tube", _radius_tension,
           ("published",))
 _register("accuracy", "numerical accuracy", _accuracy, ("published",))
-_register("thermal", "thermal fluctuations across the snapthrough (replicate thermal)",
-          _thermal, ("variational",))
+_register("thermal-width", "how wide thermal fluctuations smear the snapthrough",
+          _thermal_width, ("variational",))
+_register("thermal-sigma", "the thermal spread of the tube length at dome and tube",
+          _thermal_sigma, ("variational",))
+_register("thermal-maxwell-barrier", "the barrier where dome and tube are equally likely",
+          _thermal_barrier, ("variational",))
+_register("thermal-kappa", "the rigidity that a hysteresis outliving fluctuations needs",
+          _thermal_kappa, ("variational",))
 
 
 def find_all(src: Sources) -> pd.DataFrame:
