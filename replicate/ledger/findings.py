@@ -187,7 +187,8 @@ def _thermal_sigma(r: Reader) -> str:
     d = _thermal(r, "maxwell_dome_tube_distance_nm")
     parts = [f"kappa {k}: dome {_thermal(r, f'kappa{k}_maxwell_dome_std_length_nm'):.1f}, tube "
              f"{_thermal(r, f'kappa{k}_maxwell_tube_std_length_nm'):.1f} nm (distance / "
-             f"(sum) {_thermal(r, f'kappa{k}_maxwell_distance_over_sigma_sum'):.2f})"
+             f"(sigma_dome + sigma_tube) "
+             f"{_thermal(r, f'kappa{k}_maxwell_distance_over_sigma_sum'):.2f})"
              for k in (168, 42)]
     return f"at the Maxwell point sigma_l against the dome-tube distance {d:.1f} nm: " + \
         "; ".join(parts)
