@@ -402,11 +402,3 @@ def read_csv_text(text: str) -> pd.DataFrame:
                 all(isinstance(v, (bool, np.bool_)) for v in present):
             df[name] = df[name].astype("boolean")
     return df
-
-
-def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] | None = None):
-    """:func:`replicate.drawing.figure` under its former name, for ``commands/claims.py`` (issue
-    #20's file) until it calls the drawing package itself."""
-    from .drawing import figure as styled_figure
-
-    return styled_figure(nrows, ncols, size)

@@ -24,7 +24,7 @@ from .. import drawing
 from ..branches import behaviour
 from ..energy import max_relative_first_variation
 from ..model import F_L, Params
-from ..paper_values import LAMBDA0_BRACKET
+from ..paper import LAMBDA0_BRACKET
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import curve_summary, describe_transition, tidy
 from ..series import run_series
