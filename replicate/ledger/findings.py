@@ -24,7 +24,7 @@ from .. import paper
 from ..model import Params
 from .evidence import Missing
 from .judge import MODELS
-from .sources import Reader, Sources
+from .sources import Reader, Sources, flag
 
 COLUMNS = ("finding_id", "finding", "model", "value", "evidence")
 
@@ -123,7 +123,7 @@ def _crosscheck(r: Reader) -> str:
     t = t[t["model"] == r.model]
     if t.empty:
         raise Missing(f"no {r.model} case in data/crosscheck.csv")
-    agree = t["agrees"].astype(str).str.lower().eq("true")
+    agree = flag(t["agrees"])
     return (f"AUTO-07p's limit points agree with the project's folds to "
             f"{t['rel_diff'].max():.2g} relative ({int(agree.sum())} of {len(t)} cases agree)")
 

@@ -205,6 +205,13 @@ def _load_optional(name: str, out) -> FigureData:
 
 
 @dataclass
+def flag(col: pd.Series) -> pd.Series:
+    """The True cells of a column of booleans (typed when read,
+    :func:`replicate.output.read_csv_text`, or made in memory); a missing cell counts as
+    False."""
+    return col.fillna(False).astype(bool)
+
+
 class Reader:
     """Reads for one reading of one model, recording the evidence of every read."""
 

@@ -28,9 +28,8 @@ from ..rules import (
     threshold,
     trend,
 )
-from ..sources import Reader
+from ..sources import Reader, flag
 from . import reading
-from .shapes import flag
 
 
 def tubes(r: Reader, columns: Sequence[str]) -> pd.DataFrame:

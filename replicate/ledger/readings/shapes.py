@@ -20,18 +20,13 @@ from ...figures.shapes import SHAPE_PANELS
 from ...model import Params, coat_profiles
 from ..evidence import Missing
 from ..rules import Curve, Judgement, checks, threshold, trend
-from ..sources import Reader
+from ..sources import Reader, flag
 from . import ReadingFn, reading, register
 
 COLUMN = {"fig3": "lambda0_pN_per_nm", "fig4": "kappa_pN_nm"}
 #: Per figure, whether the tube end of its parameter is the low end (fig3: low tension) or the
 #: high one (fig4: high rigidity).
 TUBE_AT_LOW = {"fig3": True, "fig4": False}
-
-
-def flag(col: pd.Series) -> pd.Series:
-    """A CSV column of booleans (written as True/False) as booleans."""
-    return col.astype(str).str.lower().eq("true")
 
 
 def shape_states(r: Reader, name: str) -> pd.DataFrame:

@@ -21,7 +21,7 @@ from ... import paper
 from ...parameters import parameter
 from ..evidence import Missing
 from ..rules import Curve, Judgement, bracket, checks, collapse, fold, share, threshold, trend
-from ..sources import Reader
+from ..sources import Reader, flag
 from . import ReadingFn, reading, register
 
 #: Per figure and panel: (swept parameter, the parameter fixed along each series).
@@ -318,7 +318,7 @@ def lags(r: Reader) -> list[tuple[dict[str, Any], float]]:
     the backward sweep's lengths at the same lambda0 (two solutions at one tension: the lag)."""
     t = r.csv("figS1", "", ["panel", "kind", "series", "lambda0_pN_per_nm", "length_nm",
                             "converged"], "kind == 'sweep'")
-    t = t[(t["kind"] == "sweep") & t["converged"].astype(str).str.lower().eq("true")]
+    t = t[(t["kind"] == "sweep") & flag(t["converged"])]
     out = []
     for c in coats(r):
         g = t[t["panel"] == c["panel"]]
@@ -348,7 +348,7 @@ def _hysteresis(r: Reader) -> tuple[str, Judgement]:
 def _energy_lag(r: Reader) -> tuple[str, Judgement]:
     t = r.csv("figS1", "", ["panel", "kind", "series", "lambda0_pN_per_nm", "length_nm",
                             "energy_pN_nm", "converged"], "kind == 'sweep'")
-    t = t[(t["kind"] == "sweep") & t["converged"].astype(str).str.lower().eq("true")]
+    t = t[(t["kind"] == "sweep") & flag(t["converged"])]
     ratios = []
     for _, g in t.groupby(["panel", "series"], sort=False):
         dl = np.abs(np.diff(g["length_nm"].to_numpy(float)))
