@@ -26,7 +26,6 @@ import pandas as pd
 
 from . import membrane
 from .branches import behaviour
-from .commands.stress import INDEPENDENCE_STATES
 from .continuation import CurveAnalysis, SweepPoint
 from .figures import fig5, fig7
 from .figures.shapes import SHAPE_PANELS
@@ -39,6 +38,13 @@ from .series import jump_reading, jump_states, nearest
 from .solver import Guess, Solution, SolveError, SolverSettings, solve
 
 MODELS: tuple[ModelVariant, ...] = ("published", "variational")
+#: Paper-range states of the stress command's independence checks (pole offset, domain size)
+#: and of :func:`domain_study`: a dome, a tube, a stiff low-tension tube.
+INDEPENDENCE_STATES: dict[str, Params] = {
+    "dome": Params(lambda0=0.05),
+    "tube": Params(lambda0=0.002),
+    "stiff-low-tension": Params(kappa=336, lambda0=0.001, d0=0.02, coat_area=62832),
+}
 #: lambda0 (pN/nm) of the variational grid: Fig 3's 0.1 / 0.01 / 0.001 and, at kappa 42, the
 #: lambda0 equivalent to Fig 4's kappa 21 / 42 / 168 at lambda0 0.01 (0.02 / 0.01 / 0.0025).
 GRID_LAMBDA0 = (0.1, 0.04, 0.02, 0.01, 0.005, 0.0025, 0.001)
@@ -214,8 +220,8 @@ def larger_domain_guess(sol: Solution, domain_area: float) -> Guess:
 
 def domain_study(settings: SolverSettings) -> pd.DataFrame:
     """Tube length against the domain size for both models: the states of the stress
-    command's independence check (:data:`replicate.commands.stress.INDEPENDENCE_STATES`: a
-    dome, a tube, a stiff low-tension tube) at their domain (1e6 nm^2) and twice it.
+    command's independence check (:data:`INDEPENDENCE_STATES`: a dome, a tube, a stiff
+    low-tension tube) at their domain (1e6 nm^2) and twice it.
     Published: a cold solve; variational: warm from the published state (these states are
     unique, far from either model's folds); the doubled domain warm from the state on the
     smaller one (:func:`larger_domain_guess`)."""

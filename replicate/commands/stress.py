@@ -21,6 +21,7 @@ from ..membrane import equilibrium
 from ..model import ParameterError, Params
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..solver import OPTIONAL_DERIVED, Solution, SolveError, SolverSettings, verify
+from ..studies import INDEPENDENCE_STATES
 
 BASE = Params()  # kappa 42 pN nm, lambda0 0.01 pN/nm, D0 0.015 1/nm, coat 37,700 nm^2
 
@@ -60,12 +61,8 @@ QUICK_CORNERS = ("paper stiff-low-tension", "floppy tube")
 SETTINGS = SolverSettings(tol=1e-4, max_nodes=20000, max_seconds=30.0)
 QUICK_SETTINGS = SolverSettings(tol=1e-3, max_nodes=10000, max_seconds=5.0)
 
-#: Paper-range states of the independence checks and the values compared.
-INDEPENDENCE_STATES: dict[str, Params] = {
-    "dome": Params(lambda0=0.05),
-    "tube": Params(lambda0=0.002),
-    "stiff-low-tension": Params(kappa=336, lambda0=0.001, d0=0.02, coat_area=62832),
-}
+#: The values compared by the independence checks (of the states
+#: :data:`replicate.studies.INDEPENDENCE_STATES`).
 POLE_OFFSETS = (1e-6, 1e-5, 1e-4, 1e-3)
 DOMAIN_AREAS = (5e5, 1e6, 2e6, 4e6)
 

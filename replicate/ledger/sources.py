@@ -204,7 +204,6 @@ def _load_optional(name: str, out) -> FigureData:
     return FigureData(tables.pop("", pd.DataFrame()), loaded.record, tables)
 
 
-@dataclass
 def flag(col: pd.Series) -> pd.Series:
     """The True cells of a column of booleans (typed when read,
     :func:`replicate.output.read_csv_text`, or made in memory); a missing cell counts as
@@ -212,6 +211,7 @@ def flag(col: pd.Series) -> pd.Series:
     return col.fillna(False).astype(bool)
 
 
+@dataclass
 class Reader:
     """Reads for one reading of one model, recording the evidence of every read."""
 
