@@ -94,7 +94,9 @@ def test_a_second_run_into_the_same_out_fails_at_once_with_one_line(tmp_path):
 def test_sigint_just_after_the_csv_is_replaced_leaves_one_whole_set(previous):
     """SIGINT arrives the moment the new CSV is in place: it waits until the sidecar is
     written, so the folder holds the new set, whole (exit 130)."""
-    inject = ("import os, signal\n_replace = os.replace\n"
+    # Python's Ctrl-C handler even where the suite runs as a background job (SIGINT ignored)
+    inject = ("import os, signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+              "_replace = os.replace\n"
               "def replace(src, dst):\n    _replace(src, dst)\n"
               "    if str(dst).endswith('solve.csv'):\n"
               "        os.kill(os.getpid(), signal.SIGINT)\nos.replace = replace\n")
