@@ -298,7 +298,8 @@ class Sources:
 
     Attributes:
         cfg: the claims run's configuration (``out``, ``quick``, solver settings).
-        read: per figure output read, its settings (quick, tol, model, when made).
+        read: per figure output read, its settings (quick, tol, model) and the digests of
+            its files (which numbers were read).
         recomputed: figure outputs that were missing and were computed into ``cfg.out``.
         computed: JSON summaries of the targeted computations (sidecar ``computed``).
         tables: tables of the targeted computations (``data/claims_<key>.csv``).
@@ -338,7 +339,7 @@ class Sources:
             self.recomputed.append(name)
         conf = data.meta.get("config", {})
         self.read[name] = {"quick": conf.get("quick"), "tol": conf.get("solver", {}).get("tol"),
-                           "model": conf.get("model"), "created_utc": data.meta.get("created_utc")}
+                           "model": conf.get("model"), "digests": data.meta.get("digests")}
         self._outputs[name] = data
         return data
 

@@ -15,6 +15,25 @@ mid-move) no sidecar, never a sidecar beside files of another run; what a killed
 at once with one line (:class:`OutputError`). :func:`load` reads a set back where it is (even
 if the folder was moved) and checks the digests. Any OSError while writing is an
 :class:`OutputError` (one line).
+
+The tracked files of a set are deterministic: regenerated with the same numbers (same machine
+and library versions) they are byte-identical. What changes from run to run — the command line,
+time stamps, host, wall and CPU times, how the work was spread over workers — is a
+*measurement of the run*, not a result (:func:`is_measurement`). It is split off the sidecar and
+the tables and written to the set's run record ``DIR/data/<name>.run.json`` (ignored by git;
+:func:`load_run`), shaped as :data:`RUN_SCHEMA` describes:
+
+``{"schema": "replicate.run/1", "name": ..., "sidecar_sha256": ..., "command": ...,
+"created_utc": ..., "host": ..., "seconds": ..., "compute_seconds": ...,
+["replotted_utc": ...,] "measured": {JSON pointer: value}, "columns": {output key:
+{column: [value per row]}}}``
+
+``measured`` maps RFC 6901 JSON pointers into the sidecar record (``/series/0/seconds``) to the
+values taken out there; ``columns`` holds the measurement columns taken out of each table
+(``seconds`` of the stress map), one value per row. :func:`load` with ``run=True`` puts both
+back. The sidecar's digests cover the tracked files only; the run record names the digest of
+the sidecar it belongs to, so a record left beside another run's set is recognised and ignored.
+Sidecar ``outputs`` are paths relative to ``DIR`` (the set reads the same wherever it is).
 """
 
 from __future__ import annotations
@@ -29,11 +48,13 @@ import json
 import math
 import os
 import platform
+import re
 import signal
 import tempfile
 import threading
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass, field
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -62,10 +83,11 @@ class OutputError(RuntimeError):
 
 
 def paths(out: str | Path, name: str) -> dict[str, Path]:
-    """The CSV, sidecar and PNG paths of output ``name`` under root ``out``."""
+    """The CSV, sidecar, PNG and (untracked) run-record paths of output ``name`` under root
+    ``out``."""
     root = Path(out)
     return {"csv": root / "data" / f"{name}.csv", "json": root / "data" / f"{name}.json",
-            "png": root / "figures" / f"{name}.png"}
+            "png": root / "figures" / f"{name}.png", "run": root / "data" / f"{name}{RUN_SUFFIX}"}
 
 
 def table_path(out: str | Path, name: str, key: str = "") -> Path:
@@ -214,14 +236,102 @@ def json_text(record: Mapping[str, Any]) -> str:
     return json.dumps(_jsonable(record), indent=2, allow_nan=False) + "\n"
 
 
-def provenance(command: str, seconds: float) -> dict[str, Any]:
-    """Command, package version, Python version, time stamp and run time."""
+#: The libraries whose versions can change the numbers or the pictures (named in the sidecar).
+LIBRARIES = ("numpy", "scipy", "pandas", "matplotlib")
+
+
+def provenance() -> dict[str, Any]:
+    """What made the numbers, for the tracked sidecar: the package, Python and library
+    versions (the same on every run on one machine)."""
     from . import __version__
 
-    return {"command": command, "replicate_version": __version__,
-            "python": platform.python_version(),
-            "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-            "seconds": seconds}
+    return {"replicate_version": __version__, "python": platform.python_version(),
+            "libraries": {lib: metadata.version(lib) for lib in LIBRARIES}}
+
+
+def utc_now() -> str:
+    """The current time, UTC, to the second (ISO 8601)."""
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def run_facts(command: str) -> dict[str, Any]:
+    """The facts of this run for its run record: the command, when and on which host."""
+    return {"command": command, "created_utc": utc_now(), "host": platform.node()}
+
+
+# ---------------------------------------------------------------- measurements of the run
+
+RUN_SUFFIX = ".run.json"
+RUN_SCHEMA = "replicate.run/1"
+
+#: Sidecar keys whose whole value describes how the run went (fig8's workers, cache use and
+#: line times), not its result.
+RUN_KEYS = frozenset({"parallel"})
+#: Keys that look like measurements but are settings: the solver's time limits.
+SETTING_KEYS = frozenset({"max_seconds"})
+_MEASUREMENT = re.compile(r"(^|_)(seconds|ms|utc)$")
+
+
+def is_measurement(key: str) -> bool:
+    """Whether a sidecar key or CSV column measures the run rather than its result: a
+    duration (``seconds``, ``*_seconds``, ``*_ms``), a time stamp (``*_utc``) or one of
+    :data:`RUN_KEYS`; the time limits of :data:`SETTING_KEYS` are settings and stay."""
+    return key in RUN_KEYS or (key not in SETTING_KEYS and bool(_MEASUREMENT.search(key)))
+
+
+def _pointer(parts: tuple[str | int, ...]) -> str:
+    """RFC 6901 JSON pointer of a path of keys and list indices."""
+    return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
+
+
+def _unpointer(pointer: str) -> list[str]:
+    return [p.replace("~1", "/").replace("~0", "~") for p in pointer.split("/")[1:]]
+
+
+def split_measured(record: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """``record`` (made JSON-able) without its measurements, and the measurements taken out
+    (JSON pointer -> value), at any depth of dicts and lists."""
+    measured: dict[str, Any] = {}
+
+    def strip(value: Any, parts: tuple[str | int, ...]) -> Any:
+        if isinstance(value, dict):
+            kept = {}
+            for k, v in value.items():
+                if is_measurement(k):
+                    measured[_pointer((*parts, k))] = v
+                else:
+                    kept[k] = strip(v, (*parts, k))
+            return kept
+        if isinstance(value, list):
+            return [strip(v, (*parts, i)) for i, v in enumerate(value)]
+        return value
+
+    return strip(_jsonable(record), ()), measured
+
+
+def merge_measured(record: Mapping[str, Any], measured: Mapping[str, Any]) -> dict[str, Any]:
+    """``record`` with the measurements of :func:`split_measured` put back where they were
+    (a pointer whose parent is gone is skipped)."""
+    full = json.loads(json.dumps(_jsonable(record)))  # a deep copy
+    for pointer, value in measured.items():
+        *parents, last = _unpointer(pointer)
+        node: Any = full
+        try:
+            for p in parents:
+                node = node[int(p)] if isinstance(node, list) else node[p]
+        except (KeyError, IndexError, ValueError, TypeError):
+            continue
+        if isinstance(node, dict):
+            node[last] = value
+    return full
+
+
+def split_columns(df: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, list]]:
+    """A table without its measurement columns (:func:`is_measurement`), and those columns
+    (name -> one JSON-able value per row, None where missing)."""
+    names = [c for c in df.columns if is_measurement(str(c))]
+    return df.drop(columns=names), {
+        str(c): _jsonable([None if pd.isna(v) else v for v in df[c].tolist()]) for c in names}
 
 
 def sha256(data: bytes) -> str:
@@ -240,6 +350,7 @@ class OutputSet:
     name: str
     _staged: dict[str, tuple[Path, Path, str]] = field(default_factory=dict)
     _kept: dict[str, tuple[Path, str]] = field(default_factory=dict)
+    _columns: dict[str, dict[str, list]] = field(default_factory=dict)
 
     def _stage(self, key: str, final: Path, data: bytes) -> Path:
         try:
@@ -252,19 +363,24 @@ class OutputSet:
         return final
 
     def table(self, df: pd.DataFrame, key: str = "", sparse: Collection[str] = ()) -> str:
-        """Stage a table (``data/<name>.csv`` or ``data/<name>_<key>.csv``); returns its CSV
-        text (what a reader of the file will see)."""
-        text = csv_text(df, sparse)
-        self._stage("csv" + (f"_{key}" if key else ""), table_path(self.out, self.name, key),
-                    text.encode())
+        """Stage a table (``data/<name>.csv`` or ``data/<name>_<key>.csv``) without its
+        measurement columns (they go to the run record); returns its CSV text (what a reader
+        of the file will see)."""
+        kept, measured = split_columns(df)
+        text = csv_text(kept, sparse)
+        out_key = "csv" + (f"_{key}" if key else "")
+        self._stage(out_key, table_path(self.out, self.name, key), text.encode())
+        if measured:
+            self._columns[out_key] = measured
         return text
 
     def figure(self, fig) -> None:
-        """Stage the PNG of a matplotlib figure (and close it)."""
+        """Stage the PNG of a matplotlib figure (and close it), without the writer's
+        ``Software`` text: the bytes depend on the pixels only."""
         import matplotlib.pyplot as plt
 
         buf = io.BytesIO()
-        fig.savefig(buf, format="png")
+        fig.savefig(buf, format="png", metadata={"Software": None})
         plt.close(fig)
         self._stage("png", paths(self.out, self.name)["png"], buf.getvalue())
 
@@ -284,18 +400,34 @@ class OutputSet:
         return {**{k: d for k, (_, d) in self._kept.items()},
                 **{k: d for k, (_, _, d) in self._staged.items()}}
 
-    def commit(self, record: Mapping[str, Any]) -> dict[str, Any]:
-        """Move every staged file into place and write the sidecar ``record`` (with the files'
-        digests) last; SIGINT/SIGTERM wait until it is done. Returns the sidecar record.
+    def commit(self, record: Mapping[str, Any], run: Mapping[str, Any] | None = None
+               ) -> dict[str, Any]:
+        """Move every staged file into place, write the sidecar (``record`` without its
+        measurements, with the files' digests and root-relative paths) last, then the run
+        record (this run's facts ``run``, the measurements, the digest of the sidecar);
+        SIGINT/SIGTERM wait until it is done. Returns the record as the run made it: the
+        measurements in place, the run's facts at the top, ``outputs`` as paths under ``out``.
 
-        The files being replaced are first renamed to backups (the old sidecar first, so it
-        never stands beside new files); if a move fails, the old set is put back and
+        ``run`` may carry ``measured`` and ``columns`` of an earlier run record (a replot keeps
+        them). The files being replaced are first renamed to backups (the old sidecar first,
+        so it never stands beside new files); if a move fails, the old set is put back and
         :class:`OutputError` raised. A kill mid-move leaves no sidecar (and backups that the
         next run in the folder removes)."""
-        side = paths(self.out, self.name)["json"]
-        full = _jsonable({**record, "outputs": self.outputs, "digests": self.digests})
-        text = json_text(full)
-        finals = [side, *(final for _, final, _ in self._staged.values())]
+        run = dict(run or {})
+        stable, measured = split_measured(record)
+        measured = {**run.get("measured", {}), **measured}
+        columns = {**run.get("columns", {}), **self._columns}
+        where = self.outputs
+        side_record = {**stable, "outputs": {k: Path(v).relative_to(self.out).as_posix()
+                                             for k, v in where.items()},
+                       "digests": self.digests}
+        text = json_text(side_record)
+        run_record = {"schema": RUN_SCHEMA, "name": self.name,
+                      "sidecar_sha256": sha256(text.encode()),
+                      **_jsonable(run_record_facts(run)),
+                      "measured": _jsonable(measured), "columns": columns}
+        side, run_path = paths(self.out, self.name)["json"], paths(self.out, self.name)["run"]
+        finals = [side, run_path, *(final for _, final, _ in self._staged.values())]
         backups: dict[Path, Path] = {}
         placed: list[Path] = []
         with _signals_deferred():
@@ -308,6 +440,8 @@ class OutputSet:
                     os.replace(tmp, final)
                     placed.append(final)
                 atomic_write_text(side, text)
+                placed.append(side)
+                atomic_write_text(run_path, json_text(run_record))
             except BaseException as exc:
                 for final in placed:
                     final.unlink(missing_ok=True)
@@ -322,7 +456,8 @@ class OutputSet:
             self._staged.clear()
             for backup in backups.values():
                 backup.unlink(missing_ok=True)
-        return full
+        return {**merge_measured({**side_record, "outputs": where}, measured),
+                **run_record_facts(run_record)}
 
     def discard(self) -> None:
         """Remove the staged files (the previous set stays as it was)."""
@@ -374,12 +509,18 @@ def file_of(out: str | Path, name: str, key: str) -> Path:
     raise OutputError(f"unknown output {key!r} in the sidecar of {name}")
 
 
-def load(name: str, out: str | Path = ".") -> Loaded:
+def load(name: str, out: str | Path = ".", run: bool = False) -> Loaded:
     """The outputs of ``name`` under ``out``, with every file checked against the digest its
-    sidecar names (:class:`OutputError` if the set is missing, incomplete or mixed)."""
+    sidecar names (:class:`OutputError` if the set is missing, incomplete or mixed).
+
+    With ``run``, the set as its run made it: the measurements of its run record
+    (:func:`load_run`) put back into the record and the tables, and the run's facts
+    (``command``, ``created_utc``, ``seconds``, ...) at the top of the record; without a
+    matching run record, the tracked set alone."""
     side = paths(out, name)["json"]
     try:
-        record = json.loads(side.read_bytes())
+        raw = side.read_bytes()
+        record = json.loads(raw)
     except FileNotFoundError:
         raise OutputError(f"no outputs of {name} under {out} (missing {side}); run "
                           f"`replicate {name}` first") from None
@@ -402,7 +543,49 @@ def load(name: str, out: str | Path = ".") -> Loaded:
         if key.startswith("csv"):
             tables[key[4:]] = pd.read_csv(io.BytesIO(data), keep_default_na=False,
                                           na_values=[""])
+    facts = _run_record(out, name, sha256(raw)) if run else None
+    if facts:
+        record = {**merge_measured(record, facts.get("measured", {})),
+                  **run_record_facts(facts)}
+        for key, columns in facts.get("columns", {}).items():
+            table = tables.get(key[4:])
+            if table is not None and all(len(v) == len(table) for v in columns.values()):
+                tables[key[4:]] = table.assign(**columns)
     return Loaded(record, tables)
+
+
+#: Run-record keys that are bookkeeping, not facts of the run.
+_RUN_BOOKKEEPING = ("schema", "name", "sidecar_sha256", "measured", "columns")
+
+
+def run_record_facts(run: Mapping[str, Any]) -> dict[str, Any]:
+    """The facts of a run record (``command``, ``created_utc``, ``seconds``, ...)."""
+    return {k: v for k, v in run.items() if k not in _RUN_BOOKKEEPING}
+
+
+def load_run(name: str, out: str | Path = ".") -> dict[str, Any] | None:
+    """The run record of the set ``name`` under ``out`` (see the module docstring), or None if
+    there is none, it is unreadable, or it belongs to another sidecar than the one in place."""
+    try:
+        raw = paths(out, name)["json"].read_bytes()
+    except OSError:
+        return None
+    return _run_record(out, name, sha256(raw))
+
+
+def _run_record(out: str | Path, name: str, sidecar_digest: str) -> dict[str, Any] | None:
+    try:
+        record = json.loads(paths(out, name)["run"].read_bytes())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(record, dict) or record.get("schema") != RUN_SCHEMA \
+            or record.get("sidecar_sha256") != sidecar_digest \
+            or not isinstance(record.get("measured", {}), dict) \
+            or not isinstance(record.get("columns", {}), dict) \
+            or not all(isinstance(c, dict) and all(isinstance(v, list) for v in c.values())
+                       for c in record.get("columns", {}).values()):
+        return None
+    return record
 
 
 def read_csv_text(text: str) -> pd.DataFrame:

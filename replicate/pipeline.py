@@ -146,34 +146,36 @@ class FigureSpec:
 
 def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
                command: str | None = None) -> dict[str, Any]:
-    """Compute, write the tables, plot from them and commit the set; returns the sidecar
-    record. The output folder is checked and held (:func:`replicate.output.folder_lock`)
-    before anything is computed."""
+    """Compute, write the tables, plot from them and commit the set; returns the record as
+    the run made it (the sidecar's, with the run's measurements and facts: ``seconds``,
+    ``compute_seconds``, ``command``, ``created_utc``; see :mod:`replicate.output`). The output
+    folder is checked and held (:func:`replicate.output.folder_lock`) before anything is
+    computed."""
     t0 = time.perf_counter()
     cfg = replace(cfg, out=Path(out))
     name = spec.name_for(cfg)
     with holding(out):
+        run = output.run_facts(command or f"replicate {spec.name}")
         with progress.stage(name, count=False):
             data = spec.compute(cfg)
-        seconds_compute = time.perf_counter() - t0
+        run["compute_seconds"] = time.perf_counter() - t0
         staged = output.OutputSet(Path(out), name)
         try:
             written = {"": staged.table(data.table, sparse=spec.sparse_columns)}
             for key, table in data.extra.items():
                 written[key] = staged.table(table, key, sparse=spec.sparse_columns)
             record = {
-                **output.provenance(command or f"replicate {spec.name}", 0.0),
+                **output.provenance(),
                 "figure": name, "alias": spec.alias, "description": spec.summary,
-                "accuracy": spec.accuracy, "config": cfg.as_dict(),
-                "compute_seconds": seconds_compute, **data.meta,
+                "accuracy": spec.accuracy, "config": cfg.as_dict(), **data.meta,
             }
             # plot from what a reader of the files sees (the figure --replot redraws)
             seen = FigureData(output.read_csv_text(written.pop("")),
-                              output._jsonable(record),
+                              output.split_measured(record)[0],
                               {k: output.read_csv_text(v) for k, v in written.items()})
             staged.figure(spec.plot(seen))
-            record["seconds"] = time.perf_counter() - t0
-            return staged.commit(record)
+            run["seconds"] = time.perf_counter() - t0
+            return staged.commit(record, run)
         except BaseException:
             staged.discard()
             raise
@@ -209,7 +211,8 @@ def load(spec: FigureSpec, out: str | Path = ".", name: str | None = None) -> Fi
 
 def replot(spec: FigureSpec, out: str | Path = ".", name: str | None = None) -> dict[str, Any]:
     """Redraw a figure from its CSV(s) and sidecar under ``out`` without solving anything; the
-    PNG and the sidecar's record of it are replaced as one set. Returns the sidecar record."""
+    PNG and the sidecar's record of it are replaced as one set, and the run record gains
+    ``replotted_utc``. Returns the record as :func:`run_figure` does."""
     name = name or spec.name
     with output.folder_lock(out):
         data = load(spec, out, name)
@@ -221,8 +224,8 @@ def replot(spec: FigureSpec, out: str | Path = ".", name: str | None = None) -> 
             outputs = dict(record.pop("outputs", {}))
             staged.adopt({k: (output.file_of(out, name, k), digests.get(k, ""))
                           for k in outputs if k not in ("png", "json")})
-            record["replotted_utc"] = output.provenance("", 0.0)["created_utc"]
-            return staged.commit(record)
+            run = {**(output.load_run(name, out) or {}), "replotted_utc": output.utc_now()}
+            return staged.commit(record, run)
         except BaseException:
             staged.discard()
             raise

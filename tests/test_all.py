@@ -9,7 +9,6 @@ from click.testing import CliRunner
 
 from replicate import output, solver
 from replicate.cli import cli
-from replicate.pipeline import load
 from replicate.registry import registry
 
 
@@ -76,5 +75,5 @@ def test_replot_redraws_the_same_figure_without_solving(quick_all, name, monkeyp
     assert res.exit_code == 0, res.output
     assert "replotted" in res.output
     assert png.read_bytes() == before  # the figure is drawn from the CSV in both runs
-    data = load(next(s for s in registry() if s.name == name), quick_all.out)
-    assert data.meta["replotted_utc"]
+    assert output.load_run(name, quick_all.out)["replotted_utc"]  # in the untracked run record
+    assert "replotted_utc" not in quick_all.sidecar(name)

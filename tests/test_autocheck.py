@@ -110,6 +110,7 @@ def test_crosscheck_command_one_case(tmp_path):
     import pandas as pd
     from click.testing import CliRunner
 
+    from replicate import output
     from replicate.cli import cli
 
     res = CliRunner().invoke(cli, ["crosscheck", "--kappa", "168", "--d0", "0.015", "--json",
@@ -121,7 +122,9 @@ def test_crosscheck_command_one_case(tmp_path):
     table = pd.read_csv(tmp_path / "data" / "crosscheck.csv")
     assert list(table["fold"]) == ["none"] and table["rel_diff"].isna().all()
     for col in ("case", "model", "kappa_pN_nm", "d0_per_nm", "project_lambda0_pN_per_nm",
-                "auto_lambda0_pN_per_nm", "rel_diff", "project_length_nm", "auto_length_nm",
-                "project_seconds", "auto_seconds"):
+                "auto_lambda0_pN_per_nm", "rel_diff", "project_length_nm", "auto_length_nm"):
         assert col in table
+    # the run times are measurements of the run: in the untracked run record, not the CSV
+    timed = output.load("crosscheck", tmp_path, run=True).tables[""]
+    assert "project_seconds" not in table and {"project_seconds", "auto_seconds"} <= set(timed)
     assert (tmp_path / "figures" / "crosscheck.png").exists()

@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from replicate import ledger as claims
+from replicate import output
 from replicate.claims_catalog import CLAIMS
 from replicate.commands.claims import write_readme
 from replicate.output import read_csv_text
@@ -127,7 +128,10 @@ def test_sidecar_counts_and_sources(quick_all, ledger):
     assert side["counts"] == claims.counts(ledger)
     assert side["sources"]["recomputed"] == []  # `replicate all` ran every figure before
     assert {"fig6", "fig7", "figS1", "models"} <= set(side["sources"]["read"])
-    assert set(side["computation_seconds"]) >= {"fold_curves", "domain", "variational_grid"}
+    run = output.load_run("claims", quick_all.out)  # run times: in the untracked run record
+    assert set(run["measured"]["/computation_seconds"]) >= {"fold_curves", "domain",
+                                                            "variational_grid"}
+    assert "computation_seconds" not in side
 
 
 def test_readme_findings_are_the_ledger():

@@ -205,6 +205,6 @@ def test_cli_writes_tables_figure_sidecar_and_line_cache(tmp_path):
     # a rerun computes nothing
     res = CliRunner().invoke(cli, ["fig8", *args])
     assert res.exit_code == 0, res.output
-    assert json.loads((data / "fig8.json").read_text())["parallel"]["lines_computed"] == 0
+    assert output.load("fig8", tmp_path, run=True).record["parallel"]["lines_computed"] == 0
     res = CliRunner().invoke(cli, ["fig8", "--planes", "nope", "--out", str(tmp_path)])
     assert res.exit_code == 2 and "allowed" in res.output

@@ -100,3 +100,51 @@ def test_unusable_output_folders_are_refused_before_any_work(tmp_path):
 def test_json_text_has_no_nan():
     assert json.loads(output.json_text({"x": math.nan, "y": [1.0, math.inf]})) == \
         {"x": None, "y": [1.0, None]}
+
+
+def test_measurements_of_the_run_go_to_the_untracked_run_record(tmp_path):
+    """Durations, time stamps and fig8's `parallel` leave the sidecar and the tables for
+    data/<name>.run.json; the time limit max_seconds (a setting) stays; load(run=True) puts
+    them back where they were."""
+    record = {"answer": 42, "solver": {"max_seconds": 30.0},
+              "series": [{"n": 1, "seconds": 0.5}, {"n": 2, "cpu_seconds": 0.7}],
+              "parallel": {"workers": 2}, "cost_ms": {"dome": 3.0}, "odd/key~": {"seconds": 1}}
+    s = output.OutputSet(tmp_path, "demo")
+    s.table(pd.DataFrame({"a_nm": [1.0, 2.0], "seconds": [0.1, 0.2]}))
+    made = s.commit(record, {"command": "test", "seconds": 9.0})
+    side = json.loads((tmp_path / "data" / "demo.json").read_text())
+    assert side["solver"] == {"max_seconds": 30.0} and side["series"] == [{"n": 1}, {"n": 2}]
+    assert {"parallel", "cost_ms", "seconds", "command"}.isdisjoint(side)
+    assert side["outputs"] == {"csv": "data/demo.csv", "json": "data/demo.json"}  # relative
+    assert (tmp_path / "data" / "demo.csv").read_text() == "a_nm\n1\n2\n"
+    run = output.load_run("demo", tmp_path)
+    assert run["measured"]["/series/1/cpu_seconds"] == 0.7 and run["command"] == "test"
+    assert run["measured"]["/odd~1key~0/seconds"] == 1  # RFC 6901 escapes
+    assert run["columns"] == {"csv": {"seconds": [0.1, 0.2]}}
+    full = output.load("demo", tmp_path, run=True)
+    assert {k: full.record[k] for k in record} == record and full.record["seconds"] == 9.0
+    assert list(full.tables[""]["seconds"]) == [0.1, 0.2]
+    assert made["series"] == record["series"] and made["seconds"] == 9.0
+    assert made["outputs"]["csv"] == str(tmp_path / "data" / "demo.csv")
+    # a run record beside another sidecar is not this set's
+    (tmp_path / "data" / "demo.json").write_text(json.dumps({**side, "answer": 43}))
+    assert output.load_run("demo", tmp_path) is None
+    assert "seconds" not in output.load("demo", tmp_path, run=True).record
+
+
+def test_a_set_made_twice_is_byte_identical(tmp_path):
+    """The same numbers make the same bytes: sidecar, CSV and PNG (no time stamps, no
+    matplotlib version text), wherever the folder is."""
+    def make(out):
+        fig, axes = output.figure()
+        axes[0, 0].plot([0, 1], [1, 0])
+        s = output.OutputSet(out, "demo")
+        s.table(pd.DataFrame({"a_nm": [0.1 + 0.2]}))
+        s.figure(fig)
+        s.commit({"x": 1, "created_utc": output.utc_now()}, output.run_facts(str(out)))
+        return {p.relative_to(out): p.read_bytes() for p in out.rglob("*")
+                if p.is_file() and not p.name.endswith(output.RUN_SUFFIX) and p.name != ".lock"}
+
+    first, second = make(tmp_path / "a"), make(tmp_path / "b")
+    assert first == second and len(first) == 3
+    assert b"Software" not in first[output.paths(".", "demo")["png"]]

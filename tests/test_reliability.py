@@ -376,7 +376,7 @@ def test_planes_keeps_the_cached_lines_of_the_other_planes(tmp_path):
     res = run_cli(["fig8", "--quick", "--resolution", "2", "--planes", "lambda0_kappa",
                    "--out", str(tmp_path)])
     assert res.code == 0, res.err
-    loaded = output.load("fig8", tmp_path)
+    loaded = output.load("fig8", tmp_path, run=True)
     table = loaded.tables[""]
     assert sorted(table.plane.unique()) == sorted(p.name for p in fig8.planes())
     assert len(table) == 3 * 2 * 2  # every plane's rows, none computed

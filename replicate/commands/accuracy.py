@@ -210,7 +210,10 @@ MESH_COLORS = {250: "tab:blue", 400: "k", 1000: "tab:orange", 4000: "tab:green",
 
 
 def plot(data: FigureData):
-    """Error against run time, log-log: rows = states, columns = quantities, a line per mesh."""
+    """Error against the final mesh size (nodes), log-log: rows = states, columns =
+    quantities, a line per initial mesh. The cost axis is the node count, not the run time,
+    so that the figure is the same on every run (the run times are in the run record,
+    ``data/accuracy.run.json``)."""
     from .. import output
 
     table = data.table
@@ -224,9 +227,9 @@ def plot(data: FigureData):
             for n, g in sub.groupby("n_initial"):
                 g = g.sort_values("tol")
                 err = np.maximum(g[f"relerr_{q}"].astype(float), 1e-16)
-                ax.loglog(g["seconds"].astype(float), err, "o-", ms=3,
+                ax.loglog(g["nodes"].astype(float), err, "o-", ms=3,
                           color=MESH_COLORS.get(int(n)), label=f"{int(n)} nodes")
-                for t, e, tol in zip(g["seconds"], err, g["tol"], strict=True):
+                for t, e, tol in zip(g["nodes"], err, g["tol"], strict=True):
                     if tol in (1e-3, 1e-4):
                         ax.annotate(f"{tol:g}", (float(t), float(e)), fontsize=5,
                                     textcoords="offset points", xytext=(3, 2))
@@ -234,7 +237,7 @@ def plot(data: FigureData):
             if spread > 0:
                 ax.axhline(spread, color="0.6", lw=0.8, ls=":")
             ax.set_title(f"{st}: {QUANTITY_LABELS[q]}", fontsize=8)
-            ax.set_xlabel("run time (s)")
+            ax.set_xlabel("final mesh (nodes)")
             ax.set_ylabel("relative error")
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncols=len(labels),

@@ -7,9 +7,10 @@ project's one-parameter trace (:func:`replicate.membrane.curve`) over the same r
 
 Why a command and not a script under ``bench/``: it is a check of results, not of speed. It
 answers for any parameters a reader chooses, and writes its table, sidecar and figure through
-the same pipeline as every result (provenance, solver settings, AUTO's and the project's
-times), so the agreement that the README and the issue notes quote can be reproduced with one
-command and read back; ``bench/`` holds timings whose numbers depend on the machine.
+the same pipeline as every result (provenance, solver settings; AUTO's and the project's
+times in the run record), so the agreement that the README and the issue notes quote can be
+reproduced with one command and read back; ``bench/`` holds timings whose numbers depend on
+the machine.
 
 Without ``--kappa``, ``--d0``, ``--from``, ``--to`` it runs the three standard cases of
 :data:`replicate.autocheck.CASES` (each with its own model variant: the variational pair at
@@ -19,9 +20,10 @@ pN nm, D0 0.015 1/nm, coat 37,700 nm^2, lambda0 0.005-0.1 pN/nm) and ``--model``
 
 Table ``data/crosscheck.csv``: one row per fold (a case without folds: one row, fold
 ``none``, its fold columns empty): case, model, kappa, D0, coat area, fold number, the
-project's and AUTO's lambda0 at the fold, their relative difference, the tip heights, the
-seconds of each. Where AUTO-07p or gfortran is missing the command says so in one line and
-exits with status 1.
+project's and AUTO's lambda0 at the fold, their relative difference, the tip heights (the
+seconds of each go to the run record ``data/crosscheck.run.json`` and the final lines).
+Where AUTO-07p or gfortran is missing the command says so in one line and exits with status
+1.
 """
 
 from __future__ import annotations
@@ -84,6 +86,8 @@ def compute(cfg: RunConfig) -> FigureData:
         check = cross_check(case.base, case.lo, case.hi, cfg.settings)
         table += rows(case, check)
         summaries.append({"case": case.name, "agrees": check.agrees(RTOL),
+                          "project_seconds": check.project_seconds,
+                          "auto_seconds": check.auto_seconds,
                           "project_folds": len(check.project),
                           "auto_limit_points": len(check.auto),
                           "rel_diff": list(check.rel_diff), "text": check.summary()})
@@ -94,10 +98,11 @@ def compute(cfg: RunConfig) -> FigureData:
 
 
 def table_text(df: pd.DataFrame) -> str:
-    """The comparison as fixed-width text (one line per fold)."""
-    lines = ["lambda0 in pN/nm, tip height l in nm, run times t in s",
+    """The comparison as fixed-width text (one line per fold; no run times, so that the text
+    and the figure are the same on every run)."""
+    lines = ["lambda0 in pN/nm, tip height l in nm",
              f"{'case':<22} {'fold':>4} {'project lambda0':>16} {'AUTO lambda0':>14} "
-             f"{'rel diff':>9} {'l project':>10} {'l AUTO':>9} {'t proj s':>9} {'t AUTO s':>9}"]
+             f"{'rel diff':>9} {'l project':>10} {'l AUTO':>9}"]
     for _, r in df.iterrows():
         if r["fold"] == "none":
             nums = (f"{'no fold':>16} {'no LP' if r['auto_limit_points'] == 0 else 'LP!':>14} "
@@ -106,8 +111,7 @@ def table_text(df: pd.DataFrame) -> str:
             nums = (f"{r['project_lambda0_pN_per_nm']:>16.9f} {r['auto_lambda0_pN_per_nm']:>14.9f} "
                     f"{r['rel_diff']:>9.1e} {r['project_length_nm']:>10.3f} "
                     f"{r['auto_length_nm']:>9.3f}")
-        lines.append(f"{r['case']:<22} {r['fold']:>4} {nums} {r['project_seconds']:>9.2f} "
-                     f"{r['auto_seconds']:>9.2f}")
+        lines.append(f"{r['case']:<22} {r['fold']:>4} {nums}")
     return "\n".join(lines)
 
 
@@ -129,7 +133,9 @@ def plot(data: FigureData):
 def report(record: dict) -> str:
     r = record["result"]
     verdict = "all agree" if r["agree"] else "DISAGREE"
-    return (f"{r['table']}\ncrosscheck: {verdict} to {r['rtol']:g} ({len(r['cases'])} "
+    times = "\n".join(f"{c['case']:<22} run time: project {c['project_seconds']:.2f} s, "
+                      f"AUTO {c['auto_seconds']:.2f} s" for c in r["cases"])
+    return (f"{r['table']}\n{times}\ncrosscheck: {verdict} to {r['rtol']:g} ({len(r['cases'])} "
             f"cases), {record['seconds']:.1f} s -> {record['outputs']['csv']}")
 
 

@@ -177,7 +177,8 @@ def _status(row: pd.Series) -> str:
 
 def plot(data: FigureData):
     """The map: a row per varied parameter (corners last), a cell per case, coloured by status,
-    labelled with the run time (s)."""
+    labelled with the mesh size of the solution (run times are in the run record,
+    ``data/stress.run.json``: the figure is the same on every run)."""
     from matplotlib.patches import Patch
 
     from .. import output
@@ -193,7 +194,7 @@ def plot(data: FigureData):
             st = _status(row)
             ax.add_patch(plt_rect(j, i, STATUS_COLOR[st]))
             label = row["case"] if g == "corner" else str(row["case"])
-            extra = f"{float(row['seconds']):.2f} s"
+            extra = f"{int(row['nodes'])} nodes" if pd.notna(row["nodes"]) else ""
             ax.text(j + 0.5, i + 0.62, label, ha="center", va="center", fontsize=5.5)
             ax.text(j + 0.5, i + 0.3, extra, ha="center", va="center", fontsize=5.5)
     ax.set_xlim(0, width)
@@ -244,7 +245,7 @@ def summarise(table: pd.DataFrame, indep: pd.DataFrame) -> dict[str, object]:
         "counts": table["status"].value_counts().to_dict(),
         "failures": [f"{r.group} {r.case}: {r.reason}" for r in fails.itertuples()],
         "unverified": [f"{r.group} {r.case}: {r.verification}" for r in unverified.itertuples()],
-        "max_seconds": float(table["seconds"].astype(float).max()),
+        "slowest_seconds": float(table["seconds"].astype(float).max()),
         "independence_max_relchange": worst,
     }
 
