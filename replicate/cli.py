@@ -374,6 +374,11 @@ def bench_cmd(repeat, tols) -> None:
     click.echo(f"bench: {time.perf_counter() - t0:.1f} s (nothing written)")
 
 
+from .commands.compare import compare_cmd  # noqa: E402  (a plain command, not a spec)
+
+cli.add_command(compare_cmd)
+
+
 def main() -> None:
     """Console-script entry point."""
     single_threaded_blas()

@@ -162,14 +162,30 @@ BACKUP_SUFFIX = ".bak"
 
 def atomic_write_text(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` so that a reader never sees a half-written file."""
+    atomic_write_bytes(path, text.encode())
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` so that a reader never sees a half-written file."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = _temp_path(path)
     try:
-        tmp.write_text(text)
+        tmp.write_bytes(data)
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def png_bytes(fig) -> bytes:
+    """A matplotlib figure as PNG bytes (and closed), without the writer's ``Software`` text:
+    the bytes depend on the pixels only."""
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()
 
 
 def _temp_path(path: Path) -> Path:
@@ -375,14 +391,8 @@ class OutputSet:
         return text
 
     def figure(self, fig) -> None:
-        """Stage the PNG of a matplotlib figure (and close it), without the writer's
-        ``Software`` text: the bytes depend on the pixels only."""
-        import matplotlib.pyplot as plt
-
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", metadata={"Software": None})
-        plt.close(fig)
-        self._stage("png", paths(self.out, self.name)["png"], buf.getvalue())
+        """Stage the PNG of a matplotlib figure (and close it; :func:`png_bytes`)."""
+        self._stage("png", paths(self.out, self.name)["png"], png_bytes(fig))
 
     def adopt(self, files: Mapping[str, tuple[Path, str]]) -> None:
         """Keep files already in place (key -> (path, digest)) as part of the set."""
