@@ -19,9 +19,13 @@ times, time stamps) are never compared; columns that measure the numerics rather
 result (error estimates, residuals, mesh and solve counts: :data:`NUMERICS`) and free text
 (:data:`PROSE`) are reported, not judged.
 
+Two folders are compared set by set (the sidecars' names); a set in one folder only is listed,
+not compared (``replicate all`` does not make the studies that have their own command).
+
 The verdict: ``agree`` (exit status 0), ``differ`` (1: a judged column beyond its tolerance, a
 row of one set without a partner in the other, a finding that changed) or ``cannot compare``
-(2: missing sets or columns, different units, no tolerance to judge by).
+(2: a table or column of one missing in the other, different units, no set in common, no
+tolerance to judge by).
 """
 
 from __future__ import annotations
@@ -616,8 +620,10 @@ class Comparison:
     """A against B: every table and sidecar compared, and what could not be.
 
     Attributes:
-        a, b: what was compared; tables: per table; problems: set-level problems (a set
-        missing on one side, an unreadable set); tolerances: per set, its tolerance.
+        a, b: what was compared; tables: per table; problems: why A and B cannot be compared
+        as a whole; tolerances: per set, its tolerance; settings_differ: sets made with other
+        settings in A than in B; only_in_a, only_in_b: sets of one folder only (listed, not
+        compared: ``replicate all`` does not make the studies that have their own command).
     """
 
     a: str
@@ -626,6 +632,8 @@ class Comparison:
     problems: list[str] = field(default_factory=list)
     tolerances: dict[str, Tolerance] = field(default_factory=dict)
     settings_differ: list[str] = field(default_factory=list)
+    only_in_a: list[str] = field(default_factory=list)
+    only_in_b: list[str] = field(default_factory=list)
 
     @property
     def verdict(self) -> str:
@@ -640,7 +648,8 @@ class Comparison:
 
     def as_dict(self) -> dict[str, Any]:
         return {"a": self.a, "b": self.b, "verdict": self.verdict, "problems": self.problems,
-                "settings_differ": self.settings_differ,
+                "settings_differ": self.settings_differ, "only_in_a": self.only_in_a,
+                "only_in_b": self.only_in_b,
                 "tolerances": {k: {"rtol": t.rtol, "source": t.source}
                                for k, t in self.tolerances.items()},
                 "tables": [t.as_dict() for t in self.tables]}
@@ -678,9 +687,10 @@ def compare_folders(a: Path, b: Path, rtol: float | None = None, partial: bool =
     names_a, names_b = sets_in(fa), sets_in(fb)
     if not names_a:
         raise CompareError(f"{a} holds no output sets (no data/*.json sidecar)")
-    res.problems += [f"set {n} of A is missing in B" for n in names_a if n not in names_b]
-    if not partial:
-        res.problems += [f"set {n} of B is missing in A" for n in names_b if n not in names_a]
+    res.only_in_a = [n for n in names_a if n not in names_b]
+    res.only_in_b = [n for n in names_b if n not in names_a]
+    if len(res.only_in_a) == len(names_a):
+        res.problems.append(f"{a} and {b} hold no set of the same name")
     study = _study([accuracy] if accuracy else [fa / "accuracy.csv", fb / "accuracy.csv"])
     for name in (n for n in names_a if n in names_b):
         la, lb = _load(fa, name), _load(fb, name)

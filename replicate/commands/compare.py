@@ -26,7 +26,7 @@ import click
               default=None, help="The accuracy study's table [default: accuracy.csv beside A "
                                  "or B].")
 @click.option("--partial", is_flag=True,
-              help="A is checked against B: B may hold more sets, tables, rows and columns.")
+              help="A is checked against B: B may hold more tables, rows and columns.")
 @click.option("--all-columns", is_flag=True, help="List every column, not only those that "
                                                   "differ.")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
@@ -74,6 +74,9 @@ def report(result, all_columns: bool = False) -> str:
     if result.settings_differ:
         lines.append("settings differ between A and B for: " + ", ".join(result.settings_differ))
     lines += [f"cannot compare: {p}" for p in result.problems]
+    for side, names in (("A", result.only_in_a), ("B", result.only_in_b)):
+        if names:
+            lines.append(f"not compared, only in {side}: " + ", ".join(names))
     head = (f"{'table':<26} {'rows A/B':>11} {'unmatched':>9}  {'worst column':<28} "
             f"{'max rel':>8} {'tol':>8}  verdict")
     lines += [head, "-" * len(head)]

@@ -1,0 +1,47 @@
+"""The CI workflow runs the README's commands: the test command of Set-up on the lowest and the
+newest supported Python, and the regeneration check of "Comparing outputs"."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW = ROOT / ".github" / "workflows" / "ci.yml"
+
+
+def _readme_commands() -> list[str]:
+    """Every command line of the README's bash blocks (comments stripped)."""
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```bash\n(.*?)```", text, flags=re.S)
+    return [line.split("  #")[0].strip() for block in blocks for line in block.splitlines()
+            if line.strip()]
+
+
+def _jobs() -> dict:
+    yaml = pytest.importorskip("yaml")  # PyYAML comes with the test extra (dask)
+    return yaml.safe_load(WORKFLOW.read_text())["jobs"]
+
+
+def _runs(job: dict) -> list[str]:
+    return [step["run"].strip() for step in job["steps"] if "run" in step]
+
+
+def test_the_workflow_runs_the_readmes_test_command_on_the_lowest_and_newest_python():
+    readme = _readme_commands()
+    test_command = next(c for c in readme if "pytest" in c)
+    assert _runs(_jobs()["test"]) == [test_command]
+    pyproject = (ROOT / "pyproject.toml").read_text()
+    lowest = re.search(r'requires-python = ">=(3\.\d+)"', pyproject).group(1)
+    assert _jobs()["test"]["strategy"]["matrix"]["python"] == [lowest, "3.x"]
+
+
+def test_the_scheduled_job_regenerates_and_compares_as_the_readme_says():
+    readme = _readme_commands()
+    runs = _runs(_jobs()["regenerate"])
+    assert runs[0] == "python -m pip install -e ."
+    regenerate, compare = runs[1], runs[2]
+    assert regenerate in readme  # replicate all --out regenerated
+    # compare's --out only puts its overlays beside the regenerated files
+    assert compare.removesuffix(" --out regenerated") in readme
+    assert regenerate.startswith("replicate all ") and compare.startswith("replicate compare data/")
