@@ -536,13 +536,16 @@ class CrossCheck:
         """Same number of folds and every fold's lambda0 within ``rtol`` (relative)."""
         return self.same_count and all(r <= rtol for r in self.rel_diff)
 
-    def summary(self) -> str:
-        """One block of text: both fold lists and their differences."""
+    def summary(self, times: bool = True) -> str:
+        """One block of text: both fold lists and their differences (with the run times
+        unless ``times`` is False: a text that is the same on every run)."""
         b = self.base
+        auto, project = ((f" {self.auto_seconds:.2f} s", f", project {self.project_seconds:.2f} s")
+                         if times else ("", ""))
         lines = [f"{b.model} kappa {b.kappa:g} pN nm, D0 {b.d0:g} 1/nm, coat {b.coat_area:g} "
-                 f"nm^2, lambda0 {self.lo:g}-{self.hi:g} pN/nm: AUTO {self.auto_seconds:.2f} s "
-                 f"(branch l {self.auto_range_nm[0]:.1f}-{self.auto_range_nm[1]:.1f} nm), "
-                 f"project {self.project_seconds:.2f} s"]
+                 f"nm^2, lambda0 {self.lo:g}-{self.hi:g} pN/nm: AUTO{auto} "
+                 f"(branch l {self.auto_range_nm[0]:.1f}-{self.auto_range_nm[1]:.1f} nm)"
+                 f"{project}"]
         lines += [f"  project fold  lambda0 {f.lambda0:.9f} pN/nm  l {f.length_nm:9.4f} nm"
                   for f in self.project]
         lines += [f"  AUTO LP       lambda0 {f.lambda0:.9f} pN/nm  l {f.length_nm:9.4f} nm"

@@ -656,8 +656,12 @@ class Comparison:
 
 
 def data_folder(path: Path) -> Path:
-    """The ``data/`` folder of an output root, or ``path`` itself if it holds the tables."""
-    return path / "data" if (path / "data").is_dir() else path
+    """The ``data/`` folder of an output root, or ``path`` itself if it is one."""
+    if (path / "data").is_dir():
+        return path / "data"
+    if path.resolve().name == "data":
+        return path
+    raise CompareError(f"{path} is not an output folder (no data/ folder in it)")
 
 
 def sets_in(folder: Path) -> list[str]:
@@ -693,7 +697,7 @@ def compare_folders(a: Path, b: Path, rtol: float | None = None, partial: bool =
         res.problems.append(f"{a} and {b} hold no set of the same name")
     study = _study([accuracy] if accuracy else [fa / "accuracy.csv", fb / "accuracy.csv"])
     for name in (n for n in names_a if n in names_b):
-        la, lb = _load(fa, name), _load(fb, name)
+        la, lb = _load(fa, name), _load(fb, name)  # digests checked: a mixed set is refused
         _compare_sets(res, name, la, lb, study, rtol, partial)
     return res
 
@@ -717,7 +721,10 @@ def _compare_sets(res: Comparison, name: str, la: output.Loaded, lb: output.Load
 
 
 def sidecar_of(csv: Path) -> dict[str, Any] | None:
-    """The sidecar that names ``csv`` among its outputs (in the same folder), if any."""
+    """The sidecar that names ``csv`` among its outputs (in the same ``data/`` folder), if
+    any."""
+    if csv.resolve().parent.name != "data":
+        return None
     for name in sets_in(csv.parent):
         try:
             record = output.load(name, csv.parent.parent).record

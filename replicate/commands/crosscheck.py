@@ -90,7 +90,7 @@ def compute(cfg: RunConfig) -> FigureData:
                           "auto_seconds": check.auto_seconds,
                           "project_folds": len(check.project),
                           "auto_limit_points": len(check.auto),
-                          "rel_diff": list(check.rel_diff), "text": check.summary()})
+                          "rel_diff": list(check.rel_diff), "text": check.summary(times=False)})
     df = pd.DataFrame(table)
     result = {"rtol": RTOL, "agree": all(s["agrees"] for s in summaries), "cases": summaries,
               "table": table_text(df)}
