@@ -280,9 +280,10 @@ def run_facts(command: str) -> dict[str, Any]:
 RUN_SUFFIX = ".run.json"
 RUN_SCHEMA = "replicate.run/1"
 
-#: Sidecar keys whose whole value describes how the run went (fig8's workers, cache use and
-#: line times), not its result.
-RUN_KEYS = frozenset({"parallel"})
+#: Sidecar keys whose whole value describes how the run went, not its result: the command line
+#: and host of :func:`run_facts` (older sidecars hold them), fig8's workers, cache use and line
+#: times.
+RUN_KEYS = frozenset({"command", "host", "parallel"})
 #: Keys that look like measurements but are settings: the solver's time limits.
 SETTING_KEYS = frozenset({"max_seconds"})
 _MEASUREMENT = re.compile(r"(^|_)(seconds|ms|utc)$")
