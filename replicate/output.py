@@ -21,7 +21,7 @@ and library versions) they are byte-identical. What changes from run to run — 
 time stamps, host, wall and CPU times, how the work was spread over workers — is a
 *measurement of the run*, not a result (:func:`is_measurement`). It is split off the sidecar and
 the tables and written to the set's run record ``DIR/data/<name>.run.json`` (ignored by git;
-:func:`load_run`), shaped as :data:`RUN_SCHEMA` describes:
+:func:`load_run`), schema :data:`RUN_SCHEMA`:
 
 ``{"schema": "replicate.run/1", "name": ..., "sidecar_sha256": ..., "command": ...,
 "created_utc": ..., "host": ..., "seconds": ..., "compute_seconds": ...,
