@@ -44,7 +44,10 @@ class QuickRun:
         return pd.read_csv(self.out / "data" / f"{name}.csv")
 
     def sidecar(self, name: str) -> dict:
-        return json.loads((self.out / "data" / f"{name}.json").read_text())
+        """The sidecar of ``name``, its ``outputs`` (relative to the output root in the file)
+        as paths under ``out``, as :func:`replicate.pipeline.run_figure` returns them."""
+        record = json.loads((self.out / "data" / f"{name}.json").read_text())
+        return {**record, "outputs": {k: str(self.out / v) for k, v in record["outputs"].items()}}
 
 
 @pytest.fixture(scope="session")
