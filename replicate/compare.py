@@ -108,7 +108,9 @@ class ColumnDiff:
         column: its name (unit suffix included); unit: the parsed unit ('' dimensionless).
         judged: whether it decides the verdict; numeric: a number column (else a label).
         n: values compared; interpolated: how many of them through interpolation.
-        max_abs: largest |B - A| (column unit); max_rel: largest |B - A| / magnitude.
+        max_abs: largest |B - A| (column unit); max_rel: largest (|B - A| - the interpolation
+        error allowed) / magnitude, what the verdict judges; max_rel_raw: largest |B - A| /
+        magnitude; max_allowance: largest interpolation error allowed / magnitude.
         mismatched: labels that differ, or values present on one side only.
         where: the row (or pointer) of the largest difference; tolerance: the relative bound.
     """
@@ -122,6 +124,8 @@ class ColumnDiff:
     interpolated: int = 0
     max_abs: float = 0.0
     max_rel: float = 0.0
+    max_rel_raw: float = 0.0
+    max_allowance: float = 0.0
     mismatched: int = 0
     where: str = ""
 
@@ -141,17 +145,34 @@ class ColumnDiff:
             self.where = where(int(np.flatnonzero(one)[0])) + " (missing on one side)"
         if not both.any():
             return
-        diff = np.abs(b - a)
-        if allowance is not None:
-            diff = np.maximum(diff - np.asarray(allowance, dtype=float), 0.0)
-        diff = np.where(both, diff, 0.0)
-        rel = diff / scale if scale > 0 else np.where(diff > 0, np.inf, 0.0)
+        raw = np.where(both, np.abs(b - a), 0.0)
+        allowed = np.zeros_like(raw) if allowance is None else \
+            np.where(both, np.asarray(allowance, dtype=float), 0.0)
+
+        def relative(d: np.ndarray) -> np.ndarray:
+            return d / scale if scale > 0 else np.where(d > 0, np.inf, 0.0)
+
+        rel = relative(np.maximum(raw - allowed, 0.0))
         self.n += int(both.sum())
         self.interpolated += int(both.sum()) if interpolated else 0
         worst = int(np.argmax(rel))
         if rel[worst] > self.max_rel or (rel[worst] == self.max_rel and not self.where):
             self.max_rel, self.where = float(rel[worst]), where(worst)
-        self.max_abs = max(self.max_abs, float(diff.max()))
+        self.max_abs = max(self.max_abs, float(raw.max()))
+        self.max_rel_raw = max(self.max_rel_raw, float(relative(raw).max()))
+        self.max_allowance = max(self.max_allowance, float(relative(allowed).max()))
+
+    def merge(self, other: ColumnDiff) -> None:
+        """Add the differences recorded in ``other`` (the same column, other rows)."""
+        self.n += other.n
+        self.interpolated += other.interpolated
+        self.mismatched += other.mismatched
+        self.max_abs = max(self.max_abs, other.max_abs)
+        self.max_rel_raw = max(self.max_rel_raw, other.max_rel_raw)
+        self.max_allowance = max(self.max_allowance, other.max_allowance)
+        if other.max_rel > self.max_rel or (other.where and not self.where):
+            self.max_rel = max(self.max_rel, other.max_rel)
+            self.where = other.where
 
     def add_labels(self, a: Sequence[str], b: Sequence[str], where: Callable[[int], str]
                    ) -> None:
@@ -164,7 +185,9 @@ class ColumnDiff:
     def as_dict(self) -> dict[str, Any]:
         return {"column": self.column, "unit": self.unit, "judged": self.judged,
                 "numeric": self.numeric, "n": self.n, "interpolated": self.interpolated,
-                "max_abs": self.max_abs, "max_rel": self.max_rel, "tolerance": self.tolerance,
+                "max_abs": self.max_abs, "max_rel": self.max_rel,
+                "max_rel_raw": self.max_rel_raw, "max_allowance": self.max_allowance,
+                "tolerance": self.tolerance,
                 "mismatched": self.mismatched, "where": self.where, "agrees": self.agrees}
 
 
@@ -175,7 +198,7 @@ class Pairs:
     Attributes:
         x_column: the x of every curve of the table ('' where they differ or there is none);
         x: its values; row: the A row of each pair; a, b: the values; scale: the magnitude
-        the relative difference is taken against.
+        the relative difference is taken against; allowance: the interpolation error allowed.
     """
 
     x_column: str | None = None
@@ -184,6 +207,7 @@ class Pairs:
     a: list[float] = field(default_factory=list)
     b: list[float] = field(default_factory=list)
     scale: list[float] = field(default_factory=list)
+    allowance: list[float] = field(default_factory=list)
 
 
 @dataclass
@@ -296,6 +320,9 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, tolerance: float, name: str
     shared = [c for c in a.columns if c in b.columns]
     res.not_compared = [c for c in b.columns if c not in a.columns]
     keys = [c for c in shared if c in IDENTIFIERS]
+    # identifiers of B that A lacks (a user's table without `kind`): each of A's curves is
+    # compared with the curve of B it matches best
+    extra = [c for c in b.columns if c in IDENTIFIERS and c not in a.columns]
     inputs = [c for c in shared if c in INPUTS and _is_number(a[c]) and _is_number(b[c])]
     values = [c for c in shared if c not in keys]
     for c in values:
@@ -310,7 +337,10 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, tolerance: float, name: str
         if gb is None:
             _unmatched(res, len(ga), f"{label or 'all rows'}: only in A")
             continue
-        used = _match_group(ga, gb, inputs, values, cols, res, label)
+        if extra:
+            used = _match_best(ga, gb, extra, inputs, values, cols, res, label)
+        else:
+            used = _match_group(ga, gb, inputs, values, cols, res, label)
         matched_b.update(used)
     if not partial:
         unmatched_b = [i for i in b.index if i not in matched_b]
@@ -348,7 +378,7 @@ def _match_group(ga: pd.DataFrame, gb: pd.DataFrame, inputs: Sequence[str],
     sub_b = _groups(gb, blocks)
     for bkey, ba in _groups(ga, blocks).items():
         where = ", ".join(x for x in [label, *(f"{k}={v}" for k, v in
-                                             zip(blocks, bkey, strict=True))] if x)
+                                             zip(blocks, bkey, strict=True) if v)] if x)
         bb = sub_b.get(bkey)
         if bb is None:
             _unmatched(res, len(ba), f"{where or 'all rows'}: only in A")
@@ -364,6 +394,40 @@ def _match_group(ga: pd.DataFrame, gb: pd.DataFrame, inputs: Sequence[str],
             used += _interpolate(ba, bb, x, values, cols, res, where)
         else:
             used += _exact(ba, bb, varying, values, cols, res, where)
+    return used
+
+
+def _match_best(ga: pd.DataFrame, gb: pd.DataFrame, extra: Sequence[str],
+                inputs: Sequence[str], values: Sequence[str], cols: Mapping[str, ColumnDiff],
+                res: TableComparison, label: str) -> list[int]:
+    """A's group against the one of B's curves (told apart by the identifiers ``extra`` that A
+    lacks) it matches best: the fewest rows without a partner, then the smallest relative
+    difference of a judged column."""
+    best = None
+    for key, sub_b in _groups(gb, extra).items():
+        trial = TableComparison(res.name, res.set, res.tolerance)
+        trial_cols = {c: ColumnDiff(d.column, d.unit, d.judged, d.numeric, d.tolerance)
+                      for c, d in cols.items()}
+        where = ", ".join(s for s in [label, *(f"{k}={v}" for k, v in
+                                               zip(extra, key, strict=True) if v)] if s)
+        used = _match_group(ga, sub_b, inputs, values, trial_cols, trial, where)
+        # raw differences: a rough curve of B with a large interpolation error must not win
+        worst = max(((c.mismatched > 0, c.max_rel_raw) for c in trial_cols.values()
+                     if c.judged), default=(False, 0.0))
+        score = (trial.unmatched_a, worst)
+        if best is None or score < best[0]:
+            best = (score, trial, trial_cols, used)
+    _, trial, trial_cols, used = best
+    res.unmatched_a += trial.unmatched_a
+    res.unmatched_where += trial.unmatched_where[:max(0, 5 - len(res.unmatched_where))]
+    for c, d in trial_cols.items():
+        cols[c].merge(d)
+    for c, p in trial.pairs.items():
+        q = res.pairs.setdefault(c, Pairs(p.x_column))
+        if q.x_column != p.x_column:
+            q.x_column = ""
+        for name in ("x", "row", "a", "b", "scale", "allowance"):
+            getattr(q, name).extend(getattr(p, name))
     return used
 
 
@@ -391,7 +455,8 @@ def _scale(*arrays: np.ndarray) -> float:
 
 
 def _record_pairs(res: TableComparison, c: str, x: str | None, xs: np.ndarray, rows: Sequence,
-                  a: np.ndarray, b: np.ndarray, scale: float) -> None:
+                  a: np.ndarray, b: np.ndarray, scale: float,
+                  allowance: np.ndarray | None = None) -> None:
     p = res.pairs.setdefault(c, Pairs(x or ""))
     if p.x_column != (x or ""):
         p.x_column = ""  # curves of this table run along different x: plot by row
@@ -400,6 +465,7 @@ def _record_pairs(res: TableComparison, c: str, x: str | None, xs: np.ndarray, r
     p.a += list(a)
     p.b += list(b)
     p.scale += [scale] * len(a)
+    p.allowance += list(np.zeros(len(a)) if allowance is None else allowance)
 
 
 def _pair(ba: pd.DataFrame, bb: pd.DataFrame, values: Sequence[str],
@@ -497,9 +563,9 @@ def _interpolate(ba: pd.DataFrame, bb: pd.DataFrame, x: str, values: Sequence[st
         straight = np.interp(xin, xb[have], yb[have])
         ya = ba[c].to_numpy(float)[inside]
         scale = _scale(ya, yb[have])
-        col.add(ya, spline, scale, labels, allowance=np.abs(spline - straight),
-                interpolated=True)
-        _record_pairs(res, c, x, xin, ba.index[inside], ya, spline, scale)
+        allowance = np.abs(spline - straight)
+        col.add(ya, spline, scale, labels, allowance=allowance, interpolated=True)
+        _record_pairs(res, c, x, xin, ba.index[inside], ya, spline, scale, allowance)
     span = (np.nanmin(xa) - slack, np.nanmax(xa) + slack)
     return list(rows.index[(xb >= span[0]) & (xb <= span[1])])
 

@@ -67,6 +67,24 @@ def test_rows_without_a_partner_are_a_difference():
     assert res.unmatched_a == 20 and "branch=tube" in res.unmatched_where[0]
 
 
+def test_a_users_table_without_our_curve_labels_is_matched_to_the_curve_it_follows():
+    """B labels two curves per branch by `kind` (a sweep and a traced curve); A, a user's
+    table, has no `kind`: each of A's curves is compared with the one of B it matches."""
+    x = np.linspace(0.01, 0.05, 60)
+    sweep = _curve(x[::6]).assign(kind="sweep", length_nm=lambda d: d["length_nm"] + 5)
+    b = pd.concat([_curve(x).assign(kind="curve"), sweep], ignore_index=True)
+    a = _curve(x[2:-2:4])
+    res = compare.compare_tables(a, b, RTOL, partial=True)
+    assert res.verdict == "agree" and res.unmatched_a == 0
+    assert "kind=curve" in next(c for c in res.columns if c.column == "length_nm").where
+    a["length_nm"] += 5  # now it follows the sweep rows
+    res = compare.compare_tables(a, b, RTOL, partial=True)
+    assert res.verdict == "agree"
+    assert "kind=sweep" in next(c for c in res.columns if c.column == "length_nm").where
+    a["length_nm"] -= 2  # and now neither
+    assert compare.compare_tables(a, b, RTOL, partial=True).verdict == "differ"
+
+
 def test_blocks_of_rows_at_one_parameter_value_are_matched_on_it():
     """Shapes: a block of rows per lambda0, matched on it, along arclength within a block."""
     s = np.linspace(0, 500, 50)

@@ -97,8 +97,9 @@ def report(result, all_columns: bool = False) -> str:
                 what = (f"{c.mismatched} of {c.n} differ" if c.mismatched or not c.numeric
                         else f"max |B-A| {c.max_abs:.3g}{unit}, max rel {_number(c.max_rel)}")
                 flag = "" if c.judged else " (not judged)"
-                lines.append(f"    {c.column}{flag}: {what}"
-                             + (f" ({c.interpolated} interpolated)" if c.interpolated else "")
+                interp = (f" ({c.interpolated} interpolated, interpolation error allowed "
+                          f"<= {_number(c.max_allowance)})" if c.interpolated else "")
+                lines.append(f"    {c.column}{flag}: {what}{interp}"
                              + (f" at {c.where}" if c.where else ""))
     return "\n".join(lines)
 
@@ -141,7 +142,8 @@ def overlay(table):
     for j, c in enumerate(cols):
         p = table.pairs[c.column]
         x = np.asarray(p.x if p.x_column else p.row, dtype=float)
-        a, b, scale = (np.asarray(v, dtype=float) for v in (p.a, p.b, p.scale))
+        a, b, scale, allowed = (np.asarray(v, dtype=float)
+                                for v in (p.a, p.b, p.scale, p.allowance))
         top, bottom = axes[0, j], axes[1, j]
         top.plot(x, a, "o", ms=2.5, color="tab:blue", label="A")
         top.plot(x, b, "o", ms=4.5, mfc="none", mew=0.7, color="tab:orange", label="B")
@@ -149,7 +151,10 @@ def overlay(table):
         top.set_title(f"{c.column}: {'agrees' if c.agrees else 'DIFFERS'}", fontsize=7)
         with np.errstate(divide="ignore", invalid="ignore"):
             rel = np.where(scale > 0, (b - a) / scale, 0.0)
-        bottom.plot(x, rel, ".", ms=2.5, color="k")
+            allowed = np.where(scale > 0, allowed / scale, 0.0)
+        # grey bars: the interpolation error allowed where B was interpolated
+        bottom.errorbar(x, rel, yerr=allowed, fmt=".", ms=2.5, color="k", ecolor="0.7",
+                        elinewidth=0.8)
         for sign in (-1, 1):
             bottom.axhline(sign * table.tolerance, color="tab:red", lw=0.8, ls="--")
         bottom.set_ylabel("(B - A) / magnitude")
@@ -157,6 +162,6 @@ def overlay(table):
             ax.set_xlabel(p.x_column or "row of A")
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncols=2)
-    fig.suptitle(f"{table.name}: {table.verdict} (tolerance {table.tolerance:.2g}; dashed: "
-                 "the band)", fontsize=8)
+    fig.suptitle(f"{table.name}: {table.verdict} (tolerance {table.tolerance:.2g}: dashed; "
+                 "grey bars: the interpolation error allowed)", fontsize=8)
     return fig
