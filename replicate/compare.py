@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -183,12 +183,7 @@ class ColumnDiff:
             self.where = where(differ[0])
 
     def as_dict(self) -> dict[str, Any]:
-        return {"column": self.column, "unit": self.unit, "judged": self.judged,
-                "numeric": self.numeric, "n": self.n, "interpolated": self.interpolated,
-                "max_abs": self.max_abs, "max_rel": self.max_rel,
-                "max_rel_raw": self.max_rel_raw, "max_allowance": self.max_allowance,
-                "tolerance": self.tolerance,
-                "mismatched": self.mismatched, "where": self.where, "agrees": self.agrees}
+        return {**asdict(self), "agrees": self.agrees}
 
 
 @dataclass
@@ -250,12 +245,10 @@ class TableComparison:
         return max(cols, key=lambda c: (c.mismatched > 0, c.max_rel), default=None)
 
     def as_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "set": self.set, "verdict": self.verdict,
-                "tolerance": self.tolerance, "rows_a": self.rows_a, "rows_b": self.rows_b,
-                "unmatched_a": self.unmatched_a, "unmatched_b": self.unmatched_b,
-                "unmatched_where": self.unmatched_where, "problems": self.problems,
-                "not_compared": self.not_compared,
-                "columns": [c.as_dict() for c in self.columns]}
+        """Everything but the pairs kept for the overlay."""
+        return {**{f.name: getattr(self, f.name) for f in fields(self)
+                   if f.name not in ("columns", "pairs")},
+                "verdict": self.verdict, "columns": [c.as_dict() for c in self.columns]}
 
 
 # ---------------------------------------------------------------- tables
