@@ -53,7 +53,7 @@ class Sources:
 
     Attributes:
         cfg: the claims run's configuration (``out``, ``quick``, solver settings).
-        read: per output read, its settings (quick, tol, model, when made).
+        read: per output read, its settings (quick, tol, model) and the digests of its files.
         recomputed: outputs that were missing and were computed into ``cfg.out``.
         computed: JSON records of what the ledger computed (sidecar ``computed``).
         tables: tables of what the ledger computed (``data/claims_<key>.csv``).
