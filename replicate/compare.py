@@ -72,9 +72,12 @@ NUMERICS = re.compile(r"^(relerr_|ref_spread_|rel_diff|relchange_|length_diff_nm
 #: Free-text columns (reasons, notes, evidence): reported, not judged.
 PROSE = frozenset({"reason", "verification", "note", "evidence", "claim", "changes", "text",
                    "message", "stop_reason", "table", "protocol", "failed_points_policy"})
-#: Sidecar keys that describe the set rather than its findings (never compared as findings).
-BOOKKEEPING = frozenset({"outputs", "digests", "replicate_version", "python", "libraries",
-                         "description", "accuracy", "config", "figure", "alias"})
+#: Sidecar keys that describe the set rather than its findings (never compared as findings):
+#: its files and their digests (``beside``: of files written beside the set, the ledger's
+#: README section and findings), versions, texts, settings (``config``: compared as a whole,
+#: a difference is reported).
+BOOKKEEPING = frozenset({"outputs", "digests", "beside", "replicate_version", "python",
+                         "libraries", "description", "accuracy", "config", "figure", "alias"})
 #: Significant digits to which input values are rounded when rows are matched on them.
 KEY_DIGITS = 6
 #: A spline needs this many points of B along a curve; fewer cannot be interpolated.

@@ -38,10 +38,13 @@ def test_the_workflow_runs_the_readmes_test_command_on_the_lowest_and_newest_pyt
 
 def test_the_scheduled_job_regenerates_and_compares_as_the_readme_says():
     readme = _readme_commands()
-    runs = _runs(_jobs()["regenerate"])
-    assert runs[0] == "python -m pip install -e ."
-    regenerate, compare = runs[1], runs[2]
-    assert regenerate in readme  # replicate all --out regenerated
+    lines = [line.strip() for run in _runs(_jobs()["regenerate"]) for line in run.splitlines()]
+    replicate = [line for line in lines if line.startswith("replicate ")]
     # compare's --out only puts its overlays beside the regenerated files
-    assert compare.removesuffix(" --out regenerated") in readme
-    assert regenerate.startswith("replicate all ") and compare.startswith("replicate compare data/")
+    replicate = [c.removesuffix(" --out regenerated") if c.startswith("replicate compare") else c
+                 for c in replicate]
+    documented = [c for c in readme if c.startswith("replicate ") and "regenerated" in c]
+    assert replicate == documented
+    assert replicate[-2:] == ["replicate all --out regenerated",
+                              "replicate compare data/ regenerated/data/"]
+    assert "python -m pip install -e ." in lines
