@@ -53,7 +53,7 @@ class Sources:
 
     Attributes:
         cfg: the claims run's configuration (``out``, ``quick``, solver settings).
-        read: per output read, its settings (quick, tol, model, when made).
+        read: per output read, its settings (quick, tol, model) and the digests of its files.
         recomputed: outputs that were missing and were computed into ``cfg.out``.
         computed: JSON records of what the ledger computed (sidecar ``computed``).
         tables: tables of what the ledger computed (``data/claims_<key>.csv``).
@@ -96,7 +96,7 @@ class Sources:
             self.read[name] = {"quick": conf.get("quick"),
                                "tol": conf.get("solver", {}).get("tol"),
                                "model": conf.get("model"),
-                               "created_utc": data.meta.get("created_utc")}
+                               "digests": data.meta.get("digests")}
             self._outputs[name] = data
         return self._outputs[name]
 
