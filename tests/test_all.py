@@ -10,7 +10,6 @@ from click.testing import CliRunner
 
 from replicate import output, solver
 from replicate.cli import cli
-from replicate.pipeline import load
 from replicate.registry import registry
 
 
@@ -77,8 +76,8 @@ def test_replot_redraws_the_same_figure_without_solving(quick_all, name, monkeyp
     assert res.exit_code == 0, res.output
     assert "replotted" in res.output
     assert png.read_bytes() == before  # the figure is drawn from the CSV in both runs
-    data = load(next(s for s in registry() if s.name == name), quick_all.out)
-    assert data.meta["replotted_utc"]
+    assert output.load_run(name, quick_all.out)["replotted_utc"]  # in the untracked run record
+    assert "replotted_utc" not in quick_all.sidecar(name)
 
 
 def test_replicate_all_replot_redraws_every_figure_without_solving(quick_all, tmp_path,
@@ -98,5 +97,5 @@ def test_replicate_all_replot_redraws_every_figure_without_solving(quick_all, tm
     for spec in registry():
         png = f"figures/{spec.name}.png"
         assert (out / png).read_bytes() == (quick_all.out / png).read_bytes(), spec.name
-        assert load(spec, out).meta["replotted_utc"]
+        assert output.load_run(spec.name, out)["replotted_utc"]
         assert any(line.split()[:1] == [spec.name] for line in res.output.splitlines())

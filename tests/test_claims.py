@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate import ledger
+from replicate import ledger, output
 from replicate.commands.claims import write_readme
 from replicate.ledger import findings as findings_module
 from replicate.ledger.claim import Claim, line_ranges
@@ -216,8 +216,10 @@ def test_sidecar_counts_and_sources(quick_all, table):
     assert side["counts"] == ledger.counts(table)
     assert side["sources"]["recomputed"] == []  # `replicate all` ran every figure before
     assert {"fig6", "fig7", "figS1", "models"} <= set(side["sources"]["read"])
-    assert set(side["computation_seconds"]) >= {"fold_curves", "domain", "variational_grid",
-                                                "fig6_variational", "fig7_variational"}
+    run = output.load_run("claims", quick_all.out)  # run times: in the untracked run record
+    assert set(run["measured"]["/computation_seconds"]) >= {
+        "fold_curves", "domain", "variational_grid", "fig6_variational", "fig7_variational"}
+    assert "computation_seconds" not in side
 
 
 def test_findings_are_apart_from_the_claims(quick_all, table):
