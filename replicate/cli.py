@@ -10,7 +10,6 @@ says so on stderr, one ``Warning:`` line each.
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import json
 import os
@@ -25,7 +24,8 @@ import click
 import numpy as np
 
 from . import __version__, output, progress
-from .model import F_L, ParameterError, Params, check_number
+from .click_types import Number
+from .model import F_L, ParameterError, Params
 from .output import OutputError, _jsonable
 from .parallel import single_threaded_blas
 from .parameters import NAMES
@@ -135,26 +135,6 @@ def stacked(opts: list[Callable]) -> Callable:
         return f
 
     return decorate
-
-
-class Number(click.ParamType):
-    """A number given on the command line, checked by the package's one range check
-    (:func:`replicate.model.check_number`): a finite real (never NaN or +-inf, which click's
-    FloatRange lets through), an integer where asked, within ``low``..``high`` (closed ends;
-    ``None``: unbounded). Bad input is a :class:`ParameterError` naming the option: one line,
-    exit status 2."""
-
-    def __init__(self, low: float | None = None, high: float | None = None,
-                 integer: bool = False):
-        self.low, self.high, self.integer = low, high, integer
-        self.name = "integer" if integer else "float"
-
-    def convert(self, value, param, ctx):
-        flag = param.opts[0] if param is not None and param.opts else "value"
-        if isinstance(value, str):
-            with contextlib.suppress(ValueError):  # not a number: check_number says so
-                value = float(value)
-        return check_number(flag, value, self.low, self.high, integer=self.integer)
 
 
 def click_option(opt: Option) -> Callable:

@@ -46,7 +46,7 @@ class Option:
         help: one line, with the unit.
         choices: allowed values of a ``choice``; bounds: (low, high) of an ``int``/``float``
             (closed; ``None``: unbounded), checked on the command line with finiteness (no
-            NaN or +-inf) by :class:`replicate.cli.Number`.
+            NaN or +-inf) by :class:`replicate.click_types.Number`.
         cli_name: the command-line spelling when it is not ``--name`` (e.g. ``--dask``).
     """
 

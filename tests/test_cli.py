@@ -17,7 +17,7 @@ def test_help_lists_each_command_once_with_its_alias_and_an_uncut_line(runner):
     assert res.exit_code == 0
     listed = res.output.split("Commands:\n")[1].splitlines()
     names = [line.split()[0] for line in listed]
-    assert names == sorted({s.name for s in specs()} | {"all", "bench", "cusp"})
+    assert names == sorted({s.name for s in specs()} | set(cli.commands))  # and the CLI's own
     for spec in specs():
         (line,) = [ln for ln in listed if ln.split()[0] == spec.name]
         assert line.split(None, 1)[1] == spec.listing  # the whole title, not cut

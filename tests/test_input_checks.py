@@ -120,7 +120,7 @@ def _number_options() -> list[tuple[str, str]]:
            for o in spec.options if o.kind in ("float", "int")]
     out += [(spec.name, "--tol") for spec in specs()]
     out += [("all", "--tol"), ("bench", "--tol"), ("bench", "--repeat"), ("cusp", "--from"),
-            ("cusp", "--second-from"), ("cusp", "--kappa")]
+            ("cusp", "--second-from"), ("cusp", "--kappa"), ("compare", "--rtol")]
     return out
 
 
@@ -129,8 +129,9 @@ def test_every_number_option_refuses_nan_and_infinity(value, tmp_path):
     """No NaN or infinity reaches a computation through any option (click's FloatRange lets
     NaN through): one line naming the option, exit status 2, nothing written."""
     for command, flag in _number_options():
-        extra = ["--second-from", "0.01", "--second-to", "0.02"] if command == "cusp" else []
-        out = [] if command in ("bench", "cusp") else ["--out", str(tmp_path)]
+        extra = {"cusp": ["--second-from", "0.01", "--second-to", "0.02"],
+                 "compare": [str(tmp_path), str(tmp_path)]}.get(command, [])
+        out = [] if command in ("bench", "cusp", "compare") else ["--out", str(tmp_path)]
         res = run_cli([command, *extra, flag, value, *out])  # the last value counts
         one_error_line(res, 2, flag)
     assert not list(tmp_path.rglob("*.csv"))

@@ -15,11 +15,13 @@ from pathlib import Path
 
 import click
 
+from ..click_types import Number
 
-@click.command("compare")
+
+@click.command("compare", short_help="Compare two output sets or tables, column by column")
 @click.argument("a", type=click.Path(path_type=Path))
 @click.argument("b", type=click.Path(path_type=Path))
-@click.option("--rtol", type=click.FloatRange(0.0, 1.0, min_open=True), default=None,
+@click.option("--rtol", type=Number(0.0, 1.0, low_open=True), default=None,
               help="Relative tolerance of every column [default: the accuracy study's error "
                    "bound at each set's solver settings, summed over A and B].")
 @click.option("--accuracy", "accuracy", type=click.Path(dir_okay=False, path_type=Path),
