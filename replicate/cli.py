@@ -24,6 +24,7 @@ import click
 import numpy as np
 
 from . import __version__, output, progress
+from .click_types import Number
 from .model import F_L, ParameterError, Params
 from .output import OutputError, _jsonable
 from .parallel import single_threaded_blas
@@ -115,7 +116,11 @@ class SpecGroup(OneLineErrors):
         return self._commands_of_specs
 
     def list_commands(self, ctx):
-        return sorted(set(super().list_commands(ctx)) | set(self._spec_commands()))
+        """Every command once, under its name (an alias is said in its help line and still
+        works as a command, :meth:`get_command`)."""
+        from .registry import specs
+
+        return sorted(set(super().list_commands(ctx)) | {spec.name for spec in specs()})
 
     def get_command(self, ctx, name):
         return super().get_command(ctx, name) or self._spec_commands().get(name)
@@ -142,8 +147,7 @@ def click_option(opt: Option) -> Callable:
         return click.option(flag, opt.name, is_flag=True, default=bool(opt.default),
                             help=opt.help)
     lo, hi = opt.bounds or (None, None)
-    kinds = {"int": click.IntRange(lo, hi) if opt.bounds else int,
-             "float": click.FloatRange(lo, hi) if opt.bounds else float,
+    kinds = {"int": Number(lo, hi, integer=True), "float": Number(lo, hi),
              "str": str, "choice": click.Choice(list(opt.choices)),
              "path": click.Path(file_okay=False, path_type=Path)}
     return click.option(flag, opt.name, type=kinds[opt.kind], default=opt.default,
@@ -161,7 +165,7 @@ def model_option(default: str | None = "published") -> Callable:
 
 def tol_option(default: float | None = None, help_default: str | None = None) -> Callable:
     return click.option(
-        "--tol", type=click.FloatRange(*TOL_RANGE), default=default,
+        "--tol", type=Number(*TOL_RANGE), default=default,
         show_default=default is not None,
         help="solve_bvp tolerance (relative collocation residual), within the range the "
              f"accuracy study covers ({TOL_RANGE[0]:g}..{TOL_RANGE[1]:g})"
@@ -183,7 +187,7 @@ def common_options(f: Callable, model_default: str | None = "published") -> Call
                      help=f"Reduced version for CI: fewer points, tol {QUICK_TOL:g}."),
         tol_option(help_default=f"{SolverSettings().tol:g}, or {QUICK_TOL:g} with --quick"),
         out_option(),
-        click.option("--replot", is_flag=True,
+        click.option("--replot", "replot_only", is_flag=True,
                      help="Redraw the figure from its CSV and sidecar under --out, solving "
                           "nothing."),
         click.option("--quiet", "-q", is_flag=True,
@@ -243,16 +247,12 @@ def make_command(spec: FigureSpec, name: str) -> click.Command:
         else:
             click.echo((spec.report or (lambda r: written_line(spec.name_for(cfg), r)))(record))
 
-    def entry(**kw):
-        kw["replot_only"] = kw.pop("replot")
-        return command(**kw)
-
     opts = [click_option(o) for o in spec.options]
     if spec.json_result:
         opts.append(click.option("--json", "as_json", is_flag=True,
                                  help="Print exactly one JSON object."))
-    entry = common_options(stacked(opts)(entry), spec.default_model)
-    return click.command(name, help=help_text)(entry)
+    entry = common_options(stacked(opts)(command), spec.default_model)
+    return click.command(name, help=help_text, short_help=spec.listing)(entry)
 
 
 @click.group(cls=SpecGroup, context_settings={"help_option_names": ["-h", "--help"]},
@@ -267,18 +267,18 @@ def cli() -> None:
     """
 
 
-@cli.command("cusp")
+@cli.command("cusp", short_help="The cusp of a fold pair in two parameters (nothing written)")
 @click.option("--param", type=click.Choice(list(NAMES)), default="lambda0", show_default=True,
               help="Parameter of the folding curves.")
-@click.option("--from", "lo", type=float, default=None,
+@click.option("--from", "lo", type=Number(), default=None,
               help="Low end of its range (its units) [default: the paper's range].")
-@click.option("--to", "hi", type=float, default=None,
+@click.option("--to", "hi", type=Number(), default=None,
               help="High end of its range (its units) [default: the paper's range].")
 @click.option("--second", type=click.Choice(list(NAMES)),
               default="d0", show_default=True, help="Parameter in which the fold pair is born.")
-@click.option("--second-from", "s_lo", type=float, required=True,
+@click.option("--second-from", "s_lo", type=Number(), required=True,
               help="Low end of the search interval for --second (its units).")
-@click.option("--second-to", "s_hi", type=float, required=True,
+@click.option("--second-to", "s_hi", type=Number(), required=True,
               help="High end of the search interval for --second (its units).")
 @stacked([click_option(o) for o in physics_options()])
 @model_option()
@@ -289,23 +289,14 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
     """Locate the cusp: the value of --second at which the fold pair in --param is born, as the
     point of the two-parameter fold curve where --second is extremal (replicate.foldcurve)."""
     from .foldcurve import find_cusp
-    from .parameters import parameter
+    from .parameters import parameter, value_range
 
     if param == second:
         raise ParameterError("--second must differ from --param")
     q, q2 = parameter(param), parameter(second)
-    lo = q.paper_range[0] if lo is None else lo
-    hi = q.paper_range[1] if hi is None else hi
     base = Params(kappa=kappa, lambda0=lambda0, d0=d0, coat_area=coat_area, model=model)
-    for name, a, b, what in ((param, lo, hi, "--from/--to"),
-                             (second, s_lo, s_hi, "--second-from/--second-to")):
-        if not 0 < a < b:
-            raise ParameterError(f"{what} = {a:g}, {b:g}: need 0 < low < high")
-        for value in (a, b):
-            try:
-                base.with_(**{name: value})
-            except ParameterError as exc:
-                raise ParameterError(f"{what}: {exc}") from None
+    lo, hi = value_range(param, lo, hi, base, ("--from", "--to"))
+    s_lo, s_hi = value_range(second, s_lo, s_hi, base, ("--second-from", "--second-to"))
     found = find_cusp(base, param, second, (s_lo, s_hi), SolverSettings(tol=tol), (lo, hi))
     c = found.cusp
     if c is None:
@@ -322,9 +313,9 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
                    f"{found.n_solves} solves, {found.seconds:.1f} s; nothing written)")
 
 
-@cli.command("all")
+@cli.command("all", short_help="Every figure and the ledger, then a table of run times")
 @functools.partial(common_options, model_default=None)
-def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
+def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
     """Every figure in order (in a terminal: which one of how many, and what it is doing),
     then a table of run times."""
     from .registry import registry
@@ -337,13 +328,13 @@ def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
     with progress.stage("replicate all", total=len(specs), unit="figure") as line:
         for spec in specs:
             line.show(spec.name)
-            cfg = run_config(model or spec.default_model, quick, tol,
-                             {o.name: o.default for o in spec.options},
-                             shown)
-            if replot:
+            if replot_only:
+                started = time.perf_counter()
                 replot(spec, out, spec.name)
-                times.append((spec.name, 0.0))
+                times.append((spec.name, time.perf_counter() - started))
             else:
+                cfg = run_config(model or spec.default_model, quick, tol,
+                                 {o.name: o.default for o in spec.options}, shown)
                 record = run_figure(spec, cfg, out, command=f"replicate all ({spec.name})")
                 echo_warnings(record)
                 times.append((spec.name, record["seconds"]))
@@ -355,10 +346,10 @@ def all_cmd(model, quick, tol, out, replot, quiet, verbose) -> None:
     click.echo(f"{'total':<{width}}  {time.perf_counter() - t0:7.1f}  -> {out}")
 
 
-@cli.command("bench")
-@click.option("--repeat", type=click.IntRange(1, 1000), default=7, show_default=True,
+@cli.command("bench", short_help="Solver speed: cold and warm solves, sweep steps")
+@click.option("--repeat", type=Number(1, 1000, integer=True), default=7, show_default=True,
               help="Warm-started solves per median (cold: half as many).")
-@click.option("--tol", "tols", type=click.FloatRange(*TOL_RANGE), multiple=True,
+@click.option("--tol", "tols", type=Number(*TOL_RANGE), multiple=True,
               default=(1e-4, 1e-3), show_default=True, help="Tolerance(s) to benchmark.")
 def bench_cmd(repeat, tols) -> None:
     """Solver speed: cold and warm-started solve times, analytic vs finite-difference Jacobian,

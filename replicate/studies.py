@@ -11,8 +11,9 @@ model a figure was not run with, and for checks no figure needs:
 * :func:`fig7_curves`: the variational l(D0) and l(coat) curves of Fig 7 (traced, no sweeps);
 * :func:`domain_study`: tube length against the domain size, both models.
 
-The curve and row helpers come from :mod:`replicate.figures.common` (the figures' compute
-part), so that a table made here has the columns of the figure it stands in for.
+The curve and row helpers come from :mod:`replicate.series`, :mod:`replicate.rows` and
+:mod:`replicate.branches` (what the figures compute with), so that a table made here has the
+columns of the figure it stands in for.
 """
 
 from __future__ import annotations
@@ -24,17 +25,26 @@ import numpy as np
 import pandas as pd
 
 from . import membrane
-from .commands.stress import INDEPENDENCE_STATES
+from .branches import behaviour
 from .continuation import CurveAnalysis, SweepPoint
-from .figures import common, fig5, fig7
+from .figures import fig5, fig7
 from .figures.shapes import SHAPE_PANELS
 from .foldcurve import FoldCurve, find_cusp, fold_curve
 from .membrane import equilibrium
 from .model import LAM, ModelVariant, Params, R
 from .parameters import columns, parameter
+from .rows import curve_rows, curve_summary, tidy
+from .series import jump_reading, jump_states, nearest
 from .solver import Guess, Solution, SolveError, SolverSettings, solve
 
 MODELS: tuple[ModelVariant, ...] = ("published", "variational")
+#: Paper-range states of the stress command's independence checks (pole offset, domain size)
+#: and of :func:`domain_study`: a dome, a tube, a stiff low-tension tube.
+INDEPENDENCE_STATES: dict[str, Params] = {
+    "dome": Params(lambda0=0.05),
+    "tube": Params(lambda0=0.002),
+    "stiff-low-tension": Params(kappa=336, lambda0=0.001, d0=0.02, coat_area=62832),
+}
 #: lambda0 (pN/nm) of the variational grid: Fig 3's 0.1 / 0.01 / 0.001 and, at kappa 42, the
 #: lambda0 equivalent to Fig 4's kappa 21 / 42 / 168 at lambda0 0.01 (0.02 / 0.01 / 0.0025).
 GRID_LAMBDA0 = (0.1, 0.04, 0.02, 0.01, 0.005, 0.0025, 0.001)
@@ -55,7 +65,7 @@ def protocol_state(an: CurveAnalysis, value: float, settings: SolverSettings) ->
             continue
         lo, hi = vals[on].min(), vals[on].max()
         if lo * (1 - 1e-9) <= value <= hi * (1 + 1e-9):
-            return equilibrium(an.problem.at(value), common.nearest(an, value, int(s)), settings)
+            return equilibrium(an.problem.at(value), nearest(an, value, int(s)), settings)
     raise SolveError(an.problem.at(value), "value outside the traced curve")
 
 
@@ -70,7 +80,7 @@ def variational_grid(settings: SolverSettings) -> tuple[pd.DataFrame, dict[str, 
         base = Params(kappa=GRID_KAPPA, d0=d0, coat_area=coat, model="variational")
         an = membrane.curve(base, "lambda0", min(GRID_LAMBDA0), max(GRID_LAMBDA0), settings)
         summary[f"d0={d0:g},coat={coat:g}"] = {
-            "behaviour": common.behaviour(an), "folds": [f.value for f in an.folds]}
+            "behaviour": behaviour(an), "folds": [f.value for f in an.folds]}
         for v in GRID_LAMBDA0:
             sol = protocol_state(an, v, settings)
             rows.append(fig5.table_row("grid", "lambda0", SweepPoint(v, -1, sol),
@@ -145,7 +155,7 @@ def fig7_curves(settings: SolverSettings, lambda0_d0: FoldCurve, kappas: Sequenc
                 else fig7.D0_RANGE
             analyses[f"kappa={k:g}"] = an = membrane.curve(base.with_(kappa=k), "d0", lo, hi,
                                                            settings)
-            rows += common.curve_rows(an, "bc", name)
+            rows += curve_rows(an, "bc", name)
             series.append({**_series_record(an, name, "bc"), "traced": True})
             continue
         kinds = ("max", "min")  # D0 increasing from the dome: the dome-side fold is a maximum
@@ -169,16 +179,16 @@ def fig7_curves(settings: SolverSettings, lambda0_d0: FoldCurve, kappas: Sequenc
         name = parameter("d0").legend(d0)
         analyses[f"d0={d0:g}"] = an = membrane.curve(base.with_(d0=d0), "coat_area",
                                                      *fig7.COAT_RANGE, settings)
-        rows += common.curve_rows(an, "ef", name)
+        rows += curve_rows(an, "ef", name)
         series.append({**_series_record(an, name, "ef"), "traced": True})
     record: dict[str, Any] = {"series": series}
     for key, where in (("transition_d0_at_kappa_42", f"kappa={traced_kappa:g}"),
                        ("transition_coat_area_at_d0_0.017", "d0=0.017")):
         if where in analyses:
             an = analyses[where]
-            record[key] = {"at": where, **common.jump_reading(an, common.jump_states(
+            record[key] = {"at": where, **jump_reading(an, jump_states(
                 an, settings, factor=1.03))}
-    return common.tidy(rows), record
+    return tidy(rows), record
 
 
 def _fold_rows(table: pd.DataFrame, fold: str, lambda0: float) -> list[dict[str, float]]:
@@ -190,8 +200,8 @@ def _fold_rows(table: pd.DataFrame, fold: str, lambda0: float) -> list[dict[str,
 
 
 def _series_record(an: CurveAnalysis, name: str, panel: str) -> dict[str, Any]:
-    s = common.curve_summary(an)
-    return {"series": name, "panel": panel, "behaviour": common.behaviour(an),
+    s = curve_summary(an)
+    return {"series": name, "panel": panel, "behaviour": behaviour(an),
             **{k: s[k] for k in ("folds", "transition", "bistable")}}
 
 
@@ -210,8 +220,8 @@ def larger_domain_guess(sol: Solution, domain_area: float) -> Guess:
 
 def domain_study(settings: SolverSettings) -> pd.DataFrame:
     """Tube length against the domain size for both models: the states of the stress
-    command's independence check (:data:`replicate.commands.stress.INDEPENDENCE_STATES`: a
-    dome, a tube, a stiff low-tension tube) at their domain (1e6 nm^2) and twice it.
+    command's independence check (:data:`INDEPENDENCE_STATES`: a dome, a tube, a stiff
+    low-tension tube) at their domain (1e6 nm^2) and twice it.
     Published: a cold solve; variational: warm from the published state (these states are
     unique, far from either model's folds); the doubled domain warm from the state on the
     smaller one (:func:`larger_domain_guess`)."""

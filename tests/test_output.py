@@ -10,7 +10,7 @@ import sys
 import pandas as pd
 import pytest
 
-from replicate import output
+from replicate import drawing, output
 
 
 def test_writer_refuses_nan_in_a_converged_row_and_any_infinity():
@@ -136,7 +136,7 @@ def test_a_set_made_twice_is_byte_identical(tmp_path):
     """The same numbers make the same bytes: sidecar, CSV and PNG (no time stamps, no
     matplotlib version text), wherever the folder is."""
     def make(out):
-        fig, axes = output.figure()
+        fig, axes = drawing.figure()
         axes[0, 0].plot([0, 1], [1, 0])
         s = output.OutputSet(out, "demo")
         s.table(pd.DataFrame({"a_nm": [0.1 + 0.2]}))

@@ -138,6 +138,11 @@ FOLD_BASE = Params(kappa=168.0, lambda0=0.05, d0=0.017)
 FOLD_VALUES = tuple(0.05 * 0.995 ** np.arange(37))
 
 
+#: The sweeps past the fold bisect a failed warm step down to 1/32 of the grid step (finer than
+#: the figures' 1/4): they probe how close to the fold each setting accepts a state.
+FOLD_STEP_FRACTION = 1.0 / 32
+
+
 def spurious_sweeps(quick: bool = False) -> tuple[pd.DataFrame, dict]:
     """Natural sweeps past the fold at several settings, without and with verification.
 
@@ -157,7 +162,8 @@ def spurious_sweeps(quick: bool = False) -> tuple[pd.DataFrame, dict]:
         for verified in (False, True):
             st = replace(s, verify=verified)
             t0 = time.perf_counter()
-            pts = natural_sweep(FOLD_BASE, "lambda0", values, st)
+            pts = natural_sweep(FOLD_BASE, "lambda0", values, st, stop_on_failure=True,
+                                min_step_fraction=FOLD_STEP_FRACTION)
             seconds = time.perf_counter() - t0
             n_spurious = 0
             for pt in pts:
@@ -214,11 +220,11 @@ def plot(data: FigureData):
     quantities, a line per initial mesh. The cost axis is the node count, not the run time,
     so that the figure is the same on every run (the run times are in the run record,
     ``data/accuracy.run.json``)."""
-    from .. import output
+    from .. import drawing
 
     table = data.table
     states = list(dict.fromkeys(table["state"]))
-    fig, axes = output.figure(len(states), len(QUANTITIES), (3.3 * len(QUANTITIES),
+    fig, axes = drawing.figure(len(states), len(QUANTITIES), (3.3 * len(QUANTITIES),
                                                             2.6 * len(states)))
     for i, st in enumerate(states):
         sub = table[(table["state"] == st) & (table["converged"])]
@@ -287,20 +293,21 @@ def residual_measures(sol: Solution, a_min: float = 0.0, per_interval: int = 4
     Only samples with a >= ``a_min`` count (the pole layer a ~ r_pole^2 dominates the measures
     in a). dy/da comes from a central difference of the solver's C1 cubic interpolant in t.
     """
+    from ..bvp import area_and_rate, area_of_t, t_of_area
     from ..model import rhs
 
     total = sol.dimensionless.a_total
-    t_nodes = (sol.a / total) ** 0.25
+    t_nodes = t_of_area(sol.a, total)
     frac = (np.arange(per_interval) + 0.5) / per_interval
     t = (t_nodes[:-1, None] + np.diff(t_nodes)[:, None] * frac[None, :]).ravel()
     h = 1e-6 * np.repeat(np.diff(t_nodes), per_interval)
-    y = sol(total * t**4)
-    dydt = (sol(total * (t + h) ** 4) - sol(total * (t - h) ** 4)) / (2 * h)
-    jac = 4 * total * t**3
-    f = rhs(total * t**4, y, sol.dimensionless)
+    a, jac = area_and_rate(t, total)
+    y = sol(a)
+    dydt = (sol(area_of_t(t + h, total)) - sol(area_of_t(t - h, total))) / (2 * h)
+    f = rhs(a, y, sol.dimensionless)
     r_t = dydt - f * jac
     r_a = r_t / jac
-    keep = total * t**4 >= a_min
+    keep = a >= a_min
     r_t, r_a, f, jac = r_t[:, keep], r_a[:, keep], f[:, keep], jac[keep]
     return {
         "scipy_t": float(np.max(np.abs(r_t) / (1 + np.abs(f * jac)))),
@@ -312,6 +319,7 @@ def residual_measures(sol: Solution, a_min: float = 0.0, per_interval: int = 4
 SPEC = FigureSpec(
     name="accuracy",
     alias="",
+    title="Errors of l, R, E against tolerance, mesh and run time",
     summary="Accuracy study: errors of l, R, E against tolerance, mesh and run time for a dome, "
             "a state next to a fold and a long tube; spurious solutions past a fold with and "
             "without verification (--quick: tolerances 1e-2..1e-4, meshes 400 and 1000 only).",

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import ledger, output
+from .. import drawing, ledger, output
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 
 COLORS = {"reproduced": "#4daf4a", "partly": "#ffcc33", "contradicted": "#e41a1c",
@@ -88,7 +88,7 @@ def plot(data: FigureData):
     """Verdict counts per figure of the paper, one panel per model (stacked bars)."""
     t = data.table
     groups = [f for f in ledger.FIGURES if f in set(t["figure"])]
-    fig, axes = output.figure(1, 2, (10.0, 0.32 * len(groups) + 1.6))
+    fig, axes = drawing.figure(1, 2, (10.0, 0.32 * len(groups) + 1.6))
     y = np.arange(len(groups))[::-1]
     for i, (ax, model) in enumerate(zip(axes[0], ledger.MODELS, strict=True)):
         left = np.zeros(len(groups))

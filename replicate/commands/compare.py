@@ -15,11 +15,13 @@ from pathlib import Path
 
 import click
 
+from ..click_types import Number
 
-@click.command("compare")
+
+@click.command("compare", short_help="Compare two output sets or tables, column by column")
 @click.argument("a", type=click.Path(path_type=Path))
 @click.argument("b", type=click.Path(path_type=Path))
-@click.option("--rtol", type=click.FloatRange(0.0, 1.0, min_open=True), default=None,
+@click.option("--rtol", type=Number(0.0, 1.0, low_open=True), default=None,
               help="Relative tolerance of every column [default: the accuracy study's error "
                    "bound at each set's solver settings, summed over A and B].")
 @click.option("--accuracy", "accuracy", type=click.Path(dir_okay=False, path_type=Path),
@@ -131,14 +133,14 @@ def overlay(table):
     and their relative difference with the tolerance band (bottom row); None if it has none."""
     import numpy as np
 
-    from .. import output
+    from .. import drawing
 
     cols = sorted((c for c in table.columns if c.judged and c.numeric and c.column in table.pairs
                    and table.pairs[c.column].a),
                   key=lambda c: -(c.max_rel + (c.mismatched > 0)))[:OVERLAY_COLUMNS]
     if not cols:
         return None
-    fig, axes = output.figure(2, len(cols), (3.2 * len(cols), 5.0))
+    fig, axes = drawing.figure(2, len(cols), (3.2 * len(cols), 5.0))
     for j, c in enumerate(cols):
         p = table.pairs[c.column]
         x = np.asarray(p.x if p.x_column else p.row, dtype=float)

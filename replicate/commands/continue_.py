@@ -11,10 +11,8 @@ so on stderr.
 
 from __future__ import annotations
 
-from .. import membrane, output
-from ..figures.common import curve_summary, curve_table
-from ..model import ParameterError
-from ..parameters import NAMES, parameter
+from .. import drawing, membrane, output
+from ..parameters import NAMES, parameter, value_range
 from ..pipeline import (
     FigureData,
     FigureError,
@@ -24,32 +22,13 @@ from ..pipeline import (
     physics_options,
     physics_params,
 )
-
-
-def value_range(cfg: RunConfig) -> tuple[str, float, float]:
-    """The parameter and its range [lo, hi] (the paper's unless --from / --to), checked before
-    anything is solved: 0 < lo < hi, both allowed values of the parameter at the other
-    parameters (e.g. a coat area below the domain area)."""
-    param = cfg.options["param"]
-    q = parameter(param)
-    lo = q.paper_range[0] if cfg.options.get("lo") is None else float(cfg.options["lo"])
-    hi = q.paper_range[1] if cfg.options.get("hi") is None else float(cfg.options["hi"])
-    if not (lo > 0 and hi > 0):
-        raise ParameterError(f"--from = {lo:g} and --to = {hi:g} must be > 0 {q.unit}")
-    if not lo < hi:
-        raise ParameterError(f"--from = {lo:g} must be below --to = {hi:g} {q.unit}")
-    base = physics_params(cfg)
-    for flag, value in (("--from", lo), ("--to", hi)):
-        try:
-            base.with_(**{param: value})
-        except ParameterError as exc:
-            raise ParameterError(f"{flag}: {exc}") from None
-    return param, lo, hi
+from ..rows import curve_summary, curve_table
 
 
 def compute(cfg: RunConfig) -> FigureData:
-    param, lo, hi = value_range(cfg)
-    base = physics_params(cfg)
+    param, base = cfg.options["param"], physics_params(cfg)
+    lo, hi = value_range(param, cfg.options.get("lo"), cfg.options.get("hi"), base,
+                         ("--from", "--to"))
     an = membrane.curve(base, param, lo, hi, cfg.settings, stability=cfg.options["stability"])
     summary = curve_summary(an)
     stopped = None if an.branch.complete else an.branch.points[-1].value
@@ -70,12 +49,12 @@ def plot(data: FigureData):
     """Length and E/kappa against the parameter: stable solid, unstable dashed, folds marked."""
     df, result = data.table, data.meta["result"]
     q = parameter(result["param"])
-    fig, axes = output.figure(1, 2, (7.0, 2.9))
+    fig, axes = drawing.figure(1, 2, (7.0, 2.9))
     folds = df[df["branch"] == "fold"]
     for ax, ycol, label in ((axes[0, 0], "length_nm", "tube length l (nm)"),
                             (axes[0, 1], "energy_over_kappa", "bending energy E/kappa")):
-        output.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
-                          df["stable"].astype(bool).to_numpy(), color="k",
+        drawing.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
+                          df["stable"].to_numpy(bool), color="k",
                           label="traced curve (dashed: unstable)")
         if not folds.empty:
             ax.plot(folds[q.column], folds[ycol], "o", color="C3", ms=4, label="fold")
@@ -106,6 +85,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="continue",
     alias="",
+    title="The whole solution curve in one parameter",
     summary="Trace the whole solution curve in one parameter through its folds (tip-height "
             "control): data/continue_<param>.csv (every point), data/continue_<param>.json "
             "(folds, transition, bistable window, Maxwell point), figures/continue_<param>.png.",

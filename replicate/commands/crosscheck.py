@@ -30,12 +30,11 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
 from ..model import Params
-from ..parameters import parameter
+from ..parameters import parameter, value_range
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
-from .folds import checked_range
 
 #: The agreement the issue asks for: every fold within this relative difference.
 RTOL = 1e-5
@@ -50,9 +49,11 @@ def cases(cfg: RunConfig) -> tuple[Case, ...]:
     o = cfg.options
     if all(o.get(k) is None for k in ("kappa", "d0", "lo", "hi")):
         return CASES
-    lo, hi = LAMBDA_RANGE
-    lo, hi = checked_range("lambda0", o.get("lo") or lo, o.get("hi") or hi, "--from/--to")
-    base = Params(kappa=o.get("kappa") or 42.0, d0=o.get("d0") or 0.015, coat_area=37700.0,
+    lo = LAMBDA_RANGE[0] if o.get("lo") is None else o["lo"]
+    hi = LAMBDA_RANGE[1] if o.get("hi") is None else o["hi"]
+    lo, hi = value_range("lambda0", lo, hi, ends=("--from", "--to"))
+    base = Params(kappa=42.0 if o.get("kappa") is None else o["kappa"],
+                  d0=0.015 if o.get("d0") is None else o["d0"], coat_area=37700.0,
                   model=cfg.model)
     name = f"{base.model}-k{base.kappa:g}-d{base.d0:g}"
     return (Case(name, base, lo, hi, -1),)
@@ -118,7 +119,7 @@ def table_text(df: pd.DataFrame) -> str:
 def plot(data: FigureData):
     """The comparison as a table figure."""
     df = data.table
-    fig, axes = output.figure(1, 1, (6.5, 0.4 + 0.15 * (len(df) + 2)))
+    fig, axes = drawing.figure(1, 1, (6.5, 0.4 + 0.15 * (len(df) + 2)))
     ax = axes[0, 0]
     ax.axis("off")
     ax.set_title("", loc="left")
@@ -142,6 +143,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="crosscheck",
     alias="",
+    title="The folds against AUTO-07p's limit points",
     summary="Cross-check the project's folds in lambda0 with AUTO-07p's limit points (needs "
             "auto-07p and gfortran). Without --kappa, --d0, --from, --to: the three standard "
             "cases, each with its own model; with any of them: one case, with --model.",

@@ -21,11 +21,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .. import output
-from ..figures.common import ticks
+from .. import drawing
 from ..foldcurve import fold_curve
 from ..model import ParameterError
-from ..parameters import NAMES, Parameter, parameter
+from ..parameters import NAMES, Parameter, parameter, value_range
 from ..pipeline import (
     FigureData,
     FigureSpec,
@@ -36,34 +35,19 @@ from ..pipeline import (
 )
 
 
-def checked_range(name: str, lo: float | None, hi: float | None, flags: str
-                  ) -> tuple[float, float]:
-    """The range [lo, hi] of parameter ``name`` (its paper range where not given), checked
-    0 < lo < hi; ``flags`` names the options in the error (``--from/--to``)."""
-    q = parameter(name)
-    lo = q.paper_range[0] if lo is None else float(lo)
-    hi = q.paper_range[1] if hi is None else float(hi)
-    if not 0 < lo < hi:
-        raise ParameterError(f"{flags} = {lo:g}, {hi:g} {q.unit}: need 0 < low < high")
-    return lo, hi
-
-
 def compute(cfg: RunConfig) -> FigureData:
     o = cfg.options
     p1, p2 = o["param"], o["second"]
     if p1 == p2:
         raise ParameterError(f"--second must differ from --param (both {p1})")
-    second = checked_range(p2, o.get("lo"), o.get("hi"), "--from/--to")
-    first = checked_range(p1, o.get("param_lo"), o.get("param_hi"), "--param-from/--param-to")
     base = physics_params(cfg)
+    second = value_range(p2, o.get("lo"), o.get("hi"), base, ("--from", "--to"))
+    first = value_range(p1, o.get("param_lo"), o.get("param_hi"), base,
+                        ("--param-from", "--param-to"))
     fc = fold_curve(base, p1, p2, second, cfg.settings, first)
     result = {**fc.summary(), "model": base.model, "found": fc.has_folds}
     meta = {"parameters": base.as_dict(), "solver": cfg.settings.as_dict(), "result": result}
     return FigureData(fc.table, meta)
-
-
-def _flag(col: pd.Series) -> np.ndarray:
-    return col.astype(str).str.lower().eq("true").to_numpy()
 
 
 def plot(data: FigureData):
@@ -71,7 +55,7 @@ def plot(data: FigureData):
     (b) the tip height along each fold against p2."""
     df, r = data.table, data.meta["result"]
     q1, q2 = parameter(r["p1"]), parameter(r["p2"])
-    fig, axes = output.figure(1, 2, (7.0, 3.0))
+    fig, axes = drawing.figure(1, 2, (7.0, 3.0))
     plane, height = axes[0, 0], axes[0, 1]
     if df.empty:
         for ax in (plane, height):
@@ -86,7 +70,7 @@ def plot(data: FigureData):
     pair = [n for n in ("lower", "upper") if n in folds] if len(folds) != 2 else folds
     if len(pair) == 2:
         _shade(plane, df, pair, q1.column, q2.column, q2.log)
-    cusp = df[_flag(df["cusp"])] if not df.empty else df
+    cusp = df[df["cusp"]] if not df.empty else df
     if not cusp.empty:
         plane.plot(cusp[q1.column], cusp[q2.column], "*", color="k", ms=9, zorder=5,
                    label=f"cusp {q2.symbol} = {cusp[q2.column].iloc[0]:.6g} {q2.unit}")
@@ -122,7 +106,7 @@ def _scale(ax, which: str, q: Parameter, lo: float, hi: float) -> None:
     if q.log and (lo, hi) == tuple(q.paper_range) and hi / lo < 50:
         axis.set_major_formatter(ScalarFormatter())
         axis.set_minor_formatter(NullFormatter())
-        axis.set_ticks([t for t in ticks(lo, hi) if lo <= t <= hi])
+        axis.set_ticks([t for t in drawing.ticks(lo, hi) if lo <= t <= hi])
 
 
 def _zoom(x: np.ndarray, box: list[float], log: bool, pad: float = 0.08) -> tuple[float, float]:
@@ -165,6 +149,7 @@ def report(record: dict) -> str:
 SPEC = FigureSpec(
     name="folds",
     alias="",
+    title="Fold curves and cusp in two parameters",
     summary="Fold curves (the snapthrough's phase boundary) in two parameters by fold "
             "continuation, with the cusp: data/folds_<param>_<second>.csv (one row per point), "
             "data/folds_<param>_<second>.json, figures/folds_<param>_<second>.png.",

@@ -20,10 +20,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .. import output, progress
+from .. import drawing, progress
 from ..continuation import CurveAnalysis
 from ..continuation.analysis import dense
-from ..figures.common import CURVE_STYLES
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 from ..pulling import zeros_of
 from ..thermal import (
@@ -271,12 +270,12 @@ def compute(cfg: RunConfig) -> FigureData:
 def _curve_panel(ax, curve: pd.DataFrame, table: pd.DataFrame, kappa: float, maxwell: float,
                  legend: bool) -> None:
     c = curve[(curve["kappa_pN_nm"] == kappa) & (curve["kind"] == "curve")]
-    output.draw_curve(ax, c["lambda0_pN_per_nm"].to_numpy(), c["length_nm"].to_numpy(),
-                      c["stable"].astype(bool).to_numpy(), color="k", lw=1.0,
-                      label="deterministic (dashed: unstable)")
+    drawing.draw_curve(ax, c["lambda0_pN_per_nm"].to_numpy(), c["length_nm"].to_numpy(),
+                       c["stable"].to_numpy(bool), color="k", lw=1.0,
+                       label="deterministic (dashed: unstable)")
     f = curve[(curve["kappa_pN_nm"] == kappa) & (curve["kind"] == "fold")]
     ax.plot(f["lambda0_pN_per_nm"], f["length_nm"], ls="none", color="k", label="fold",
-            **CURVE_STYLES["fold"][1])
+            **drawing.CURVE_STYLES["fold"][1])
     t = table[table["kappa_pN_nm"] == kappa].sort_values("lambda0_pN_per_nm")
     x, m, s = t["lambda0_pN_per_nm"], t["mean_length_nm"], t["std_length_nm"]
     ax.fill_between(x, m - s, m + s, color="C0", alpha=0.25, lw=0,
@@ -294,7 +293,7 @@ def plot(data: FigureData):
     table, density, curve = data.table, data.extra["density"], data.extra["curve"]
     meta, v = data.meta, data.meta["verdict"]
     kappas = meta["conditions"]["kappa_pN_nm"]
-    fig, axes = output.figure(2, 2, (9.0, 7.0))
+    fig, axes = drawing.figure(2, 2, (9.0, 7.0))
     (ax_a, ax_b), (ax_c, ax_d) = axes
     for ax, kappa in ((ax_a, kappas[0]), (ax_b, kappas[1])):
         _curve_panel(ax, curve, table, kappa, v[f"kappa{kappa:g}_maxwell_lambda0_pN_per_nm"],
@@ -346,6 +345,7 @@ SPEC = FigureSpec(
     default_model="variational",
     name="thermal",
     alias="fluctuations",
+    title="Thermal fluctuations of the tip height",
     summary="Thermal fluctuations of the tip height along the pulled path at body temperature: "
             "p(l) ∝ exp(-G0(l)/kBT), <l> ± sigma_l over the deterministic l(lambda0) curve, the "
             "tube-side probability across the bistable window, barriers in kBT and the kappa "

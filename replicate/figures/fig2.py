@@ -13,11 +13,11 @@ import math
 import numpy as np
 import pandas as pd
 
-from .. import output
+from .. import drawing
 from ..membrane import equilibrium
 from ..model import Params, coat_profiles
 from ..pipeline import FigureData, FigureSpec, RunConfig
-from . import common
+from ..rows import domain_radius_nm
 
 BASE = dict(kappa=42.0, lambda0=0.01, d0=0.015, coat_area=37700.0)
 
@@ -53,7 +53,7 @@ def compute(cfg: RunConfig) -> FigureData:
         "cap_area_nm2": d.a_cap * p.area_scale,
         "flat_cap_radius_nm": p.r0 * math.sqrt(2 * d.a_cap),
         "flat_coat_radius_nm": p.r0 * math.sqrt(2 * d.a_coat),
-        "domain_radius_nm": common.domain_radius_nm(p),
+        "domain_radius_nm": domain_radius_nm(p),
         "solved_cap_edge_arclength_nm": s_edges[0],
         "solved_coat_edge_arclength_nm": s_edges[1],
         "solved_length_nm": sol.length_nm,
@@ -74,7 +74,7 @@ def plot(data: FigureData):
     df = data.table
     flat = df[df["state"] == "flat"]
     solved = df[df["state"] == "solved"]
-    fig, axes = output.figure(1, 3, (10.0, 3.3))
+    fig, axes = drawing.figure(1, 3, (10.0, 3.3))
     ax = axes[0, 0]
     coat = _coat_mask(flat)
     cap = (flat["D0_per_nm"] < 0.5 * flat["D0_per_nm"].max()).to_numpy() & coat
@@ -108,13 +108,13 @@ def plot(data: FigureData):
     ax.legend(loc="upper right")
 
     ax = axes[0, 2]
-    output.draw_shape(ax, solved["r_nm"].to_numpy(), solved["z_nm"].to_numpy(), color="0.6",
+    drawing.draw_shape(ax, solved["r_nm"].to_numpy(), solved["z_nm"].to_numpy(), color="0.6",
                       label="membrane")
     on = _coat_mask(solved)
-    output.draw_shape(ax, solved["r_nm"].to_numpy()[on], solved["z_nm"].to_numpy()[on],
+    drawing.draw_shape(ax, solved["r_nm"].to_numpy()[on], solved["z_nm"].to_numpy()[on],
                       color="tab:orange", lw=2.5, label="coat")
     ax.set_aspect("equal", adjustable="box")
-    ax.set_xlim(-common.VIEW_HALF_WIDTH_NM, common.VIEW_HALF_WIDTH_NM)
+    ax.set_xlim(-drawing.VIEW_HALF_WIDTH_NM, drawing.VIEW_HALF_WIDTH_NM)
     ax.set_ylim(-20, max(120.0, 1.15 * float(solved["z_nm"].max())))
     p = data.meta["parameters"]
     ax.set_title("(c) solved shape", loc="left", fontweight="bold")
@@ -127,6 +127,7 @@ def plot(data: FigureData):
 SPEC = FigureSpec(
     name="fig2",
     alias="inputs",
+    title="Fig 2: the domain and the coat profiles",
     summary="Domain sketch and coat input distributions C0(s), D0(s) along the arclength "
             "(coat 37,700 nm^2, D0 0.015 1/nm).",
     compute=compute,

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ... import paper, studies
-from ...figures.common import TUBE_ASPECT
+from ...branches import TUBE_ASPECT
 from ..evidence import Missing
 from ..rules import Curve, Judgement, checks, continuous, fold, share, threshold, trend
 from ..sources import Reader
