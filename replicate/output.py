@@ -49,21 +49,35 @@ import math
 import os
 import platform
 import re
+import secrets
 import signal
+import stat
 import tempfile
 import threading
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib import metadata
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from .schemas import RUN_SCHEMA_ID
+
 
 class OutputError(RuntimeError):
-    """The output folder cannot be used (missing parent, not writable, in use): one line."""
+    """The output folder cannot be used (missing parent, not writable, in use), or a file the
+    project reads is not what it wrote: one line, exit status 2."""
+
+
+class MissingOutput(OutputError):
+    """A set that is not there: no sidecar (a reader may compute it)."""
+
+
+class InvalidOutput(OutputError):
+    """A set that is there but fails its check (a file missing, edited or of another run, a
+    sidecar of the wrong shape): never overwritten silently."""
 
 
 # ---------------------------------------------------------------- the folder
@@ -83,62 +97,144 @@ def table_path(out: str | Path, name: str, key: str = "") -> Path:
 
 
 def prepare(out: str | Path) -> Path:
-    """Check that ``out`` can take outputs (creating it and its data/ and figures/ folders);
-    :class:`OutputError` with one line if not. Called before any computation."""
-    root = Path(out)
-    if root.exists() and not root.is_dir():
-        raise OutputError(f"--out {root} is not a folder")
-    if not root.exists() and not root.parent.is_dir():
-        why = "is not a folder" if root.parent.exists() else "does not exist"
-        raise OutputError(f"--out {root}: its parent folder {root.parent} {why}")
-    for sub in ("data", "figures"):
-        folder = root / sub
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-            with tempfile.TemporaryFile(dir=folder):
-                pass
-        except OSError as exc:
-            raise OutputError(f"--out {root}: cannot write to {folder} "
-                              f"({exc.strerror or exc})") from None
+    """Check that ``out`` can take outputs (creating it and its data/ and figures/ folders,
+    and writing and syncing a small probe file in each, so that a read-only or full disk shows
+    here); :class:`OutputError` with one line if not, whatever the OSError (a name too long,
+    a file in the way, no permission, no space). Called before any computation."""
+    return usable_folder(out, "--out", ("data", "figures"))
+
+
+#: Bytes written (and synced) to probe a folder: a full disk fails here, not after the work.
+PROBE_BYTES = 4096
+
+
+def usable_folder(folder: str | Path, option: str, subfolders: tuple[str, ...] = ()) -> Path:
+    """``folder`` (created, with ``subfolders``) after checking that a file can be written
+    there (:data:`PROBE_BYTES`, synced); :class:`OutputError` naming ``option`` otherwise."""
+    root = Path(folder)
+    try:
+        if root.exists() and not root.is_dir():
+            raise OutputError(f"{option} {root} is not a folder")
+        if not root.exists() and not root.parent.is_dir():
+            why = "is not a folder" if root.parent.exists() else "does not exist"
+            raise OutputError(f"{option} {root}: its parent folder {root.parent} {why}")
+        for sub in subfolders or ("",):
+            target = root / sub
+            try:
+                target.mkdir(parents=True, exist_ok=True)
+                with tempfile.TemporaryFile(dir=target) as probe:
+                    probe.write(b"\0" * PROBE_BYTES)
+                    probe.flush()
+                    os.fsync(probe.fileno())
+            except OSError as exc:
+                raise OutputError(f"{option} {root}: cannot write to {target} "
+                                  f"({exc.strerror or exc})") from None
+    except OSError as exc:  # a name too long, a loop of links, ...: before anything is made
+        raise OutputError(f"{option} {root}: {exc.strerror or exc}") from None
     return root
+
+
+LOCK_NAME = ".lock"
+#: Largest lock file read back (its first line names the holder; the rest is its journal).
+MAX_LOCK_BYTES = 1 << 20
+
+#: Output roots this process holds (resolved path -> the lock's descriptor), so that a command
+#: that runs another into the same folder (``replicate all``, the ledger computing a missing
+#: figure) does not try to take the lock it already holds, and so that every temporary or
+#: backup file is written down in the journal of its folder's lock.
+_HELD: dict[Path, int] = {}
 
 
 @contextlib.contextmanager
 def folder_lock(out: str | Path) -> Iterator[None]:
-    """Hold the output folder ``out`` for one command (an advisory lock on ``out/.lock``).
+    """Hold the output folder ``out`` for one command (an advisory lock on ``out/.lock``);
+    re-entrant within this process.
 
     A second command that wants the same folder fails at once with :class:`OutputError` naming
     the process that holds it (it does not wait: a figure can run for minutes). The lock goes
-    with the process, however it ends.
+    with the process, however it ends. The lock file is opened without following a link and
+    must be a regular file (a link, a folder or anything else there is refused in one line,
+    never written through). Below its first line (``pid N``) it is the folder's journal: the
+    names of the temporary and backup files the holder makes, written before each is made,
+    so the next holder removes exactly what a killed run left and nothing else
+    (:func:`_remove_leftovers`).
     """
     root = prepare(out)
-    path = root / ".lock"
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    key = root.resolve()
+    if key in _HELD:
+        yield
+        return
+    path = root / LOCK_NAME
     try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC,
+                     0o644)
+    except OSError as exc:
+        raise OutputError(f"--out {root}: its lock {path} {_not_a_file(path, exc)}") from None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OutputError(f"--out {root}: its lock {path} is not a regular file; remove "
+                              "it (replicate makes it)")
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
             if exc.errno not in (errno.EAGAIN, errno.EACCES):
-                raise
-            holder = os.pread(fd, 64, 0).decode(errors="replace").strip() or "another process"
+                raise OutputError(f"--out {root}: cannot lock {path} "
+                                  f"({exc.strerror or exc})") from None
+            first = os.pread(fd, 64, 0).decode(errors="replace").partition("\n")[0]
+            holder = first.strip() or "another process"
             raise OutputError(f"--out {root} is in use by another replicate run ({holder}); "
                               "wait for it to finish or choose another --out") from None
+        journal = os.pread(fd, MAX_LOCK_BYTES, 0).decode(errors="replace")
+        _remove_leftovers(root, journal.splitlines()[1:])
         os.ftruncate(fd, 0)
-        os.pwrite(fd, f"pid {os.getpid()}".encode(), 0)
-        _remove_leftovers(root)
-        yield
+        os.lseek(fd, 0, os.SEEK_SET)
+        os.write(fd, f"pid {os.getpid()}\n".encode())  # the journal follows (_journal)
+        _HELD[key] = fd
+        try:
+            yield
+        finally:
+            del _HELD[key]
     finally:
         os.close(fd)  # closing the descriptor releases the lock
 
 
-def _remove_leftovers(root: Path) -> None:
-    """Delete the temporary and backup files a killed run left in ``root``'s data/ and
-    figures/ (only called with the folder's lock held, so no run is using them)."""
-    for sub in ("data", "figures"):
-        for pattern in (f".*{TEMP_SUFFIX}", f".*{BACKUP_SUFFIX}"):
-            for leftover in (root / sub).glob(pattern):
-                with contextlib.suppress(OSError):
-                    leftover.unlink()
+def _not_a_file(path: Path, exc: OSError) -> str:
+    """Why ``path`` could not be opened as a file of ours, for a message."""
+    if exc.errno == errno.ELOOP:
+        return "is a symbolic link (not followed); remove it"
+    if exc.errno == errno.EISDIR or path.is_dir():
+        return "is a folder, not a file; remove it"
+    return f"cannot be opened ({exc.strerror or exc})"
+
+
+#: The names :func:`_new_name` gives temporary and backup files: ``.<final>.<8 hex>.tmp|.bak``.
+_OURS = re.compile(r"^\.[^/]+\.[0-9a-f]{8}\.(tmp|bak)$")
+
+
+def _journal(path: Path) -> None:
+    """Write ``path`` (a temporary or backup file about to be made) into the journal of the
+    held folder it is in, if any (a file made outside a held folder is never removed by
+    anyone but its maker)."""
+    folder = path.parent.resolve()
+    for root, fd in _HELD.items():
+        if folder == root or root in folder.parents:
+            rel = (folder / path.name).relative_to(root).as_posix()
+            os.write(fd, f"{rel}\n".encode())  # at the descriptor's offset: the end
+            return
+
+
+def _remove_leftovers(root: Path, journal: list[str]) -> None:
+    """Delete the temporary and backup files a killed run left under ``root``: only those its
+    journal names, only names of :data:`_OURS` inside ``root``, only regular files (never
+    through a link). Called with the folder's lock held, so no run is using them."""
+    for rel in journal:
+        parts = Path(rel).parts
+        if not rel or Path(rel).is_absolute() or ".." in parts or not _OURS.match(parts[-1]):
+            continue
+        leftover = root / rel
+        with contextlib.suppress(OSError):
+            if stat.S_ISREG(os.lstat(leftover).st_mode):
+                leftover.unlink()
 
 
 # ---------------------------------------------------------------- writing
@@ -153,15 +249,37 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that a reader never sees a half-written file."""
+    """Write ``data`` to ``path`` so that a reader never sees a half-written file: into a new
+    temporary file beside it (:func:`write_new`), then renamed over it (a link there is
+    replaced, never followed)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _temp_path(path)
+    tmp = _new_name(path, TEMP_SUFFIX)
     try:
-        tmp.write_bytes(data)
+        write_new(tmp, data)
         os.replace(tmp, path)
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            tmp.unlink()
         raise
+
+
+def write_new(path: Path, data: bytes) -> None:
+    """Write ``data`` to a file that must not exist yet (``O_EXCL``: a file, link or anything
+    else of that name is never opened), mode 0644 less the umask."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC,
+                 0o644)
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
+
+
+def _new_name(path: Path, suffix: str) -> Path:
+    """A name beside ``path`` that nothing has (``.<name>.<8 hex><suffix>``), written into the
+    folder's journal before anything of that name is made."""
+    while True:
+        candidate = path.with_name(f".{path.name}.{secrets.token_hex(4)}{suffix}")
+        if not os.path.lexists(candidate):
+            _journal(candidate)
+            return candidate
 
 
 def png_bytes(fig) -> bytes:
@@ -173,13 +291,6 @@ def png_bytes(fig) -> bytes:
     fig.savefig(buf, format="png", metadata={"Software": None})
     plt.close(fig)
     return buf.getvalue()
-
-
-def _temp_path(path: Path) -> Path:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TEMP_SUFFIX)
-    os.close(fd)
-    os.chmod(tmp, 0o644)  # mkstemp makes 0600 files
-    return Path(tmp)
 
 
 def csv_text(df: pd.DataFrame, sparse: Collection[str] = ()) -> str:
@@ -265,7 +376,7 @@ def run_facts(command: str) -> dict[str, Any]:
 # ---------------------------------------------------------------- measurements of the run
 
 RUN_SUFFIX = ".run.json"
-RUN_SCHEMA = "replicate.run/1"
+RUN_SCHEMA = RUN_SCHEMA_ID
 
 #: Sidecar keys whose whole value describes how the run went, not its result: the command line
 #: and host of :func:`run_facts` (older sidecars hold them), fig8's workers, cache use and line
@@ -355,15 +466,26 @@ class OutputSet:
     _staged: dict[str, tuple[Path, Path, str]] = field(default_factory=dict)
     _kept: dict[str, tuple[Path, str]] = field(default_factory=dict)
     _columns: dict[str, dict[str, list]] = field(default_factory=dict)
+    _companions: dict[Path, Path] = field(default_factory=dict)
 
-    def _stage(self, key: str, final: Path, data: bytes) -> Path:
+    def _write_staged(self, final: Path, data: bytes) -> Path:
+        """``data`` in a new temporary file beside ``final`` (journalled, never through a
+        link); its path."""
         try:
             final.parent.mkdir(parents=True, exist_ok=True)
-            tmp = _temp_path(final)
-            self._staged[key] = (tmp, final, sha256(data))
-            tmp.write_bytes(data)
+            tmp = _new_name(final, TEMP_SUFFIX)
+            try:
+                write_new(tmp, data)
+            except BaseException:
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+                raise
         except OSError as exc:
             raise OutputError(f"cannot write {final} ({exc.strerror or exc})") from None
+        return tmp
+
+    def _stage(self, key: str, final: Path, data: bytes) -> Path:
+        self._staged[key] = (self._write_staged(final, data), final, sha256(data))
         return final
 
     def table(self, df: pd.DataFrame, key: str = "", sparse: Collection[str] = ()) -> str:
@@ -381,6 +503,19 @@ class OutputSet:
     def figure(self, fig) -> None:
         """Stage the PNG of a matplotlib figure (and close it; :func:`png_bytes`)."""
         self._stage("png", paths(self.out, self.name)["png"], png_bytes(fig))
+
+    def member(self, key: str, rel: str, text: str) -> None:
+        """Stage a further file of the set at ``rel`` (a path relative to the output root,
+        e.g. ``data/findings.csv``), listed and digested under ``key`` like the tables (a
+        ``.csv`` one is read back as a table of that key)."""
+        self._stage(key, _inside(self.out, rel), text.encode())
+
+    def companion(self, rel: str, text: str) -> None:
+        """Stage a file at ``rel`` that is replaced in the same commit as the set but is not
+        one of its files (it holds more than the set: the README's generated section); the
+        sidecar neither lists nor digests it."""
+        final = _inside(self.out, rel)
+        self._companions[final] = self._write_staged(final, text.encode())
 
     def adopt(self, files: Mapping[str, tuple[Path, str]]) -> None:
         """Keep files already in place (key -> (path, digest)) as part of the set."""
@@ -400,17 +535,20 @@ class OutputSet:
 
     def commit(self, record: Mapping[str, Any], run: Mapping[str, Any] | None = None
                ) -> dict[str, Any]:
-        """Move every staged file into place, write the sidecar (``record`` without its
-        measurements, with the files' digests and root-relative paths) last, then the run
-        record (this run's facts ``run``, the measurements, the digest of the sidecar);
-        SIGINT/SIGTERM wait until it is done. Returns the record as the run made it: the
-        measurements in place, the run's facts at the top, ``outputs`` as paths under ``out``.
+        """Move every staged file (and companion) into place, write the sidecar (``record``
+        without its measurements, with the files' digests and root-relative paths) last, then
+        the run record (this run's facts ``run``, the measurements, the digest of the
+        sidecar); SIGINT/SIGTERM wait until it is done. Returns the record as the run made it:
+        the measurements in place, the run's facts at the top, ``outputs`` as paths under
+        ``out``.
 
         ``run`` may carry ``measured`` and ``columns`` of an earlier run record (a replot keeps
-        them). The files being replaced are first renamed to backups (the old sidecar first,
-        so it never stands beside new files); if a move fails, the old set is put back and
-        :class:`OutputError` raised. A kill mid-move leaves no sidecar (and backups that the
-        next run in the folder removes)."""
+        them). A name to be replaced that holds anything but a regular file (a link, a folder)
+        is refused first (:class:`OutputError`, nothing moved). The files being replaced are
+        renamed to new backup names (the old sidecar first, so it never stands beside new
+        files); if a move fails, the old set is put back and :class:`OutputError` raised. A
+        kill mid-move leaves no sidecar (and backups, journalled, that the next run in the
+        folder removes)."""
         run = dict(run or {})
         stable, measured = split_measured(record)
         measured = {**run.get("measured", {}), **measured}
@@ -425,16 +563,24 @@ class OutputSet:
                       **_jsonable(run_record_facts(run)),
                       "measured": _jsonable(measured), "columns": columns}
         side, run_path = paths(self.out, self.name)["json"], paths(self.out, self.name)["run"]
-        finals = [side, run_path, *(final for _, final, _ in self._staged.values())]
+        moves = [(tmp, final) for tmp, final, _ in self._staged.values()]
+        moves += [(tmp, final) for final, tmp in self._companions.items()]
+        finals = [side, run_path, *(final for _, final in moves)]
+        try:
+            for final in finals:
+                replaceable(final)
+        except OutputError:
+            self.discard()
+            raise
         backups: dict[Path, Path] = {}
         placed: list[Path] = []
         with _signals_deferred():
             try:
                 for final in finals:
-                    if final.exists():
-                        backups[final] = final.with_name(f".{final.name}{BACKUP_SUFFIX}")
+                    if os.path.lexists(final):
+                        backups[final] = _new_name(final, BACKUP_SUFFIX)
                         os.replace(final, backups[final])
-                for tmp, final, _ in self._staged.values():
+                for tmp, final in moves:
                     os.replace(tmp, final)
                     placed.append(final)
                 atomic_write_text(side, text)
@@ -452,6 +598,7 @@ class OutputSet:
                 raise OutputError(f"cannot write the outputs of {self.name} under {self.out} "
                                   f"({exc.strerror or exc}); the previous ones are kept") from None
             self._staged.clear()
+            self._companions.clear()
             for backup in backups.values():
                 backup.unlink(missing_ok=True)
         return {**merge_measured({**side_record, "outputs": where}, measured),
@@ -459,9 +606,43 @@ class OutputSet:
 
     def discard(self) -> None:
         """Remove the staged files (the previous set stays as it was)."""
-        for tmp, _, _ in self._staged.values():
+        for tmp in [t for t, _, _ in self._staged.values()] + list(self._companions.values()):
             tmp.unlink(missing_ok=True)
         self._staged.clear()
+        self._companions.clear()
+
+
+def _inside(out: Path, rel: str) -> Path:
+    """``out/rel`` for a relative path that stays inside ``out`` (ValueError otherwise: a
+    caller's mistake)."""
+    parts = PurePosixPath(rel).parts
+    if not parts or PurePosixPath(rel).is_absolute() or ".." in parts:
+        raise ValueError(f"{rel!r} is not a path inside the output root")
+    return Path(out, *parts)
+
+
+def replaceable(path: Path) -> None:
+    """Nothing or a regular file at ``path`` (what a commit may replace); :class:`OutputError`
+    naming it otherwise: a link, a folder or a device there is not ours to replace."""
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise OutputError(f"cannot check {path} ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(mode):
+        raise OutputError(f"{path} is {_kind(mode)}, not a file replicate wrote; remove it or "
+                          "choose another --out (the previous outputs are kept)")
+
+
+def _kind(mode: int) -> str:
+    """What a file of mode ``mode`` is, for a message."""
+    for test, what in ((stat.S_ISLNK, "a symbolic link"), (stat.S_ISDIR, "a folder"),
+                       (stat.S_ISFIFO, "a named pipe"), (stat.S_ISCHR, "a device"),
+                       (stat.S_ISBLK, "a device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return what
+    return "not a regular file"
 
 
 @contextlib.contextmanager
@@ -497,49 +678,124 @@ class Loaded:
     tables: dict[str, pd.DataFrame]
 
 
-def file_of(out: str | Path, name: str, key: str) -> Path:
-    """Where the file ``key`` (``csv``, ``csv_<table>``, ``png``) of output ``name`` lives under
-    ``out``: a set is read where it is, even if its folder was moved since it was written."""
+def file_of(out: str | Path, name: str, key: str, rel: str | None = None) -> Path:
+    """Where the file ``key`` of output ``name`` lives under ``out``: at ``rel`` (the path the
+    sidecar records, relative to the root) when given, else where ``csv``, ``csv_<table>`` and
+    ``png`` always are; a set is read where it is, even if its folder was moved."""
+    if rel is not None:
+        try:
+            return _inside(Path(out), rel)
+        except ValueError:
+            raise InvalidOutput(f"the sidecar of {name} under {out} names {rel!r}, a path "
+                                "outside its folder") from None
     if key == "png":
         return paths(out, name)["png"]
     if key == "csv" or key.startswith("csv_"):
         return table_path(out, name, key[4:])
-    raise OutputError(f"unknown output {key!r} in the sidecar of {name}")
+    raise InvalidOutput(f"unknown output {key!r} in the sidecar of {name}")
 
 
-def load(name: str, out: str | Path = ".", run: bool = False) -> Loaded:
-    """The outputs of ``name`` under ``out``, with every file checked against the digest its
-    sidecar names (:class:`OutputError` if the set is missing, incomplete or mixed).
+#: Largest files read back (bytes): a sidecar or run record, a table, a figure. Far above what
+#: any command writes (the largest table, fig8's at 400 x 400, is ~100 MB); a larger file (or
+#: a link to /dev/zero) is refused before it is read, never read whole.
+MAX_RECORD_BYTES = 64 << 20
+MAX_TABLE_BYTES = 512 << 20
+MAX_FIGURE_BYTES = 256 << 20
+
+
+def read_regular(path: Path, limit: int, follow: bool = False) -> bytes:
+    """The bytes of ``path``, a regular file of at most ``limit`` bytes, opened without
+    following a link (unless ``follow``: a file the user names) and without blocking;
+    FileNotFoundError if there is none, :class:`InvalidOutput` (one line naming it) if it is
+    a link, a folder, a pipe or a device, or larger than ``limit``."""
+    flags = os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC | (0 if follow else os.O_NOFOLLOW)
+    try:
+        fd = os.open(path, flags)
+    except FileNotFoundError:
+        raise
+    except OSError as exc:
+        raise InvalidOutput(f"{path} {_not_a_file(Path(path), exc)}") from None
+    try:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            raise InvalidOutput(f"{path} is {_kind(mode)}, not a file replicate wrote")
+        chunks, size = [], 0
+        while size <= limit:
+            chunk = os.read(fd, min(1 << 20, limit + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+        if size > limit:
+            raise InvalidOutput(f"{path} is larger than {limit >> 20} MiB, more than replicate "
+                                "writes there; not read")
+        return b"".join(chunks)
+    except OSError as exc:
+        raise InvalidOutput(f"cannot read {path} ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+
+
+def read_record(path: Path, schema: Mapping[str, Any], what: str = "sidecar",
+                follow: bool = False) -> tuple[dict[str, Any], bytes]:
+    """A JSON record read from ``path`` (:func:`read_regular`, :data:`MAX_RECORD_BYTES`) and
+    checked against ``schema`` (:mod:`replicate.schemas`), with its bytes;
+    FileNotFoundError if absent, :class:`InvalidOutput` naming the file and what is wrong."""
+    from .schemas import problem
+
+    raw = read_regular(path, MAX_RECORD_BYTES, follow)
+    try:
+        record = json.loads(raw, parse_constant=_no_constant)
+    except ValueError as exc:  # not JSON, not text, NaN
+        raise InvalidOutput(f"{path} is not a valid {what} ({type(exc).__name__})") from None
+    wrong = problem(record, schema)
+    if wrong:
+        raise InvalidOutput(f"{path} is not a valid {what}: {wrong}")
+    return record, raw
+
+
+def _no_constant(name: str) -> float:
+    raise ValueError(f"{name} is not JSON")
+
+
+def load(name: str, out: str | Path = ".", run: bool = False,
+         schema: Mapping[str, Any] | None = None, without: Collection[str] = ()) -> Loaded:
+    """The outputs of ``name`` under ``out``, with the sidecar checked against ``schema``
+    (default :data:`replicate.schemas.SIDECAR`) and every file against the digest the sidecar
+    names: :class:`MissingOutput` if there is no sidecar, :class:`InvalidOutput` if the set
+    fails its check (a file missing, edited or of another run, a sidecar of the wrong shape).
+    Files of the keys in ``without`` are not read (``--replot`` makes the PNG anew).
 
     With ``run``, the set as its run made it: the measurements of its run record
     (:func:`load_run`) put back into the record and the tables, and the run's facts
     (``command``, ``created_utc``, ``seconds``, ...) at the top of the record; without a
     matching run record, the tracked set alone."""
+    from .schemas import SIDECAR
+
     side = paths(out, name)["json"]
     try:
-        raw = side.read_bytes()
-        record = json.loads(raw)
+        record, raw = read_record(side, SIDECAR if schema is None else schema)
     except FileNotFoundError:
-        raise OutputError(f"no outputs of {name} under {out} (missing {side}); run "
-                          f"`replicate {name}` first") from None
-    except ValueError as exc:  # not JSON, not text
-        raise OutputError(f"{side} is not a valid sidecar ({type(exc).__name__})") from None
-    if not isinstance(record, dict) or not isinstance(record.get("outputs", {}), dict):
-        raise OutputError(f"{side} is not a valid sidecar (no record of outputs)")
-    digests = record.get("digests", {})
+        raise MissingOutput(f"no outputs of {name} under {out} (missing {side}); run "
+                            f"`replicate {name}` first") from None
+    digests = record["digests"]
     tables = {}
-    for key in record.get("outputs", {}):
-        if key == "json":
+    for key, rel in record["outputs"].items():
+        if key == "json" or key in without:
             continue
-        path = file_of(out, name, key)
+        path = file_of(out, name, key, rel)
+        limit = MAX_FIGURE_BYTES if key == "png" else MAX_TABLE_BYTES
         try:
-            data = path.read_bytes()
+            data = read_regular(path, limit)
         except FileNotFoundError:
-            raise OutputError(f"{path} named by {side} is missing") from None
+            raise InvalidOutput(f"{path} named by {side} is missing") from None
         if key in digests and sha256(data) != digests[key]:
-            raise OutputError(f"{path} does not match its sidecar {side} (another run?)")
+            raise InvalidOutput(f"{path} does not match its sidecar {side} (another run?)")
         if key.startswith("csv"):
-            tables[key[4:]] = read_csv_text(data.decode())
+            try:
+                tables[key[4:]] = read_csv_text(data.decode())
+            except (UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+                raise InvalidOutput(f"{path} is not a table ({type(exc).__name__})") from None
     facts = _run_record(out, name, sha256(raw)) if run else None
     if facts:
         record = {**merge_measured(record, facts.get("measured", {})),
@@ -562,27 +818,23 @@ def run_record_facts(run: Mapping[str, Any]) -> dict[str, Any]:
 
 def load_run(name: str, out: str | Path = ".") -> dict[str, Any] | None:
     """The run record of the set ``name`` under ``out`` (see the module docstring), or None if
-    there is none, it is unreadable, or it belongs to another sidecar than the one in place."""
+    there is none, it is unreadable or of the wrong shape, or it belongs to another sidecar
+    than the one in place."""
     try:
-        raw = paths(out, name)["json"].read_bytes()
-    except OSError:
+        raw = read_regular(paths(out, name)["json"], MAX_RECORD_BYTES)
+    except (OSError, OutputError):
         return None
     return _run_record(out, name, sha256(raw))
 
 
 def _run_record(out: str | Path, name: str, sidecar_digest: str) -> dict[str, Any] | None:
+    from .schemas import RUN_RECORD
+
     try:
-        record = json.loads(paths(out, name)["run"].read_bytes())
-    except (OSError, ValueError):
+        record, _ = read_record(paths(out, name)["run"], RUN_RECORD, "run record")
+    except (OSError, OutputError):
         return None
-    if not isinstance(record, dict) or record.get("schema") != RUN_SCHEMA \
-            or record.get("sidecar_sha256") != sidecar_digest \
-            or not isinstance(record.get("measured", {}), dict) \
-            or not isinstance(record.get("columns", {}), dict) \
-            or not all(isinstance(c, dict) and all(isinstance(v, list) for v in c.values())
-                       for c in record.get("columns", {}).values()):
-        return None
-    return record
+    return record if record["sidecar_sha256"] == sidecar_digest else None
 
 
 def read_csv_text(text: str) -> pd.DataFrame:

@@ -10,17 +10,16 @@ and sidecar, :func:`replot`), and commits CSV(s), PNG and sidecar as one set
 
 from __future__ import annotations
 
-import contextlib
 import time
-from collections.abc import Callable, Collection, Iterator
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from . import output, progress
-from .model import ModelVariant, Params
+from . import output, progress, schemas
+from .model import F_L, ModelVariant, ParameterError, Params
 from .parameters import NAMES, parameter
 from .solver import OPTIONAL_DERIVED, SolverSettings
 
@@ -93,11 +92,17 @@ class FigureData:
         meta: parameters and findings for the sidecar (JSON-serialisable); read back, the whole
             sidecar record.
         extra: further tables, written to ``data/<name>_<key>.csv``.
+        files: further files of the set, key -> (path relative to the output root, text)
+            (:meth:`replicate.output.OutputSet.member`).
+        companions: files outside the set replaced in its commit, path relative to the root ->
+            text (:meth:`replicate.output.OutputSet.companion`: the README).
     """
 
     table: pd.DataFrame
     meta: dict[str, Any] = field(default_factory=dict)
     extra: dict[str, pd.DataFrame] = field(default_factory=dict)
+    files: dict[str, tuple[str, str]] = field(default_factory=dict)
+    companions: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -122,6 +127,16 @@ class FigureSpec:
             where and how long it took).
         json_result: the sidecar key that ``--json`` prints (commands without it have no
             ``--json``).
+        models: the model variants it can be run with (``replicate all --model`` skips it for
+            the others); models_why: why not the others (for the message).
+        check: the check of its options as a whole (ranges, files, addresses) run before any
+            work, before the output folder is even touched: ParameterError or OutputError
+            with one line (exit status 2). The options one by one are checked on the command
+            line (:class:`Option` bounds).
+        record: the shape of its own sidecar fields that its plot and final line read
+            (:func:`replicate.schemas.sidecar`), checked before a sidecar read back is used.
+        failure: what makes a finished result fail, from its record ("" if it does not): the
+            set is written, the command then says why in one line, exit status 1.
     """
 
     name: str
@@ -141,8 +156,17 @@ class FigureSpec:
     report: Callable[[dict[str, Any]], str] | None = None
     json_result: str | None = None
     title: str = ""
+    models: tuple[str, ...] = tuple(sorted(F_L))
+    models_why: str = ""
+    check: Callable[[RunConfig], None] | None = None
+    record: Mapping[str, Any] = field(default_factory=dict)
+    failure: Callable[[dict[str, Any]], str] | None = None
 
     def __post_init__(self) -> None:
+        if not self.models or not set(self.models) <= set(F_L) or \
+                self.default_model not in self.models:
+            raise ValueError(f"{self.name}: models {self.models} must be variants of "
+                             f"{sorted(F_L)} and hold its default {self.default_model}")
         if len(self.listing) > TITLE_WIDTH:
             raise ValueError(f"the title of {self.name} is longer than {TITLE_WIDTH} characters "
                              f"in the command list: {self.listing!r}")
@@ -152,6 +176,13 @@ class FigureSpec:
         """Its line in ``replicate --help``: the title and the alias (``(alias: tension)``)."""
         title = self.title or self.summary.split(":")[0].rstrip(".")
         return title + (f" (alias: {self.alias})" if self.alias else "")
+
+    def refuses(self, model: str) -> str:
+        """Why it cannot run with ``model`` ("" if it can)."""
+        if model in self.models:
+            return ""
+        return (f"{self.name} runs with --model {' or '.join(self.models)} only"
+                + (f": {self.models_why}" if self.models_why else ""))
 
     def name_for(self, cfg: RunConfig) -> str:
         return self.output_name(cfg) if self.output_name else self.name
@@ -164,17 +195,31 @@ class FigureSpec:
         return (*self.sparse, *OPTIONAL_DERIVED)
 
 
+def validate(spec: FigureSpec, cfg: RunConfig) -> None:
+    """Check a run's configuration as a whole before any work: the model is one the spec runs
+    with and its options pass the spec's :attr:`FigureSpec.check` (ParameterError or
+    OutputError with one line)."""
+    why = spec.refuses(cfg.model)
+    if why:
+        raise ParameterError(why)
+    if spec.check is not None:
+        spec.check(cfg)
+
+
 def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
                command: str | None = None) -> dict[str, Any]:
     """Compute, write the tables, plot from them and commit the set; returns the record as
     the run made it (the sidecar's, with the run's measurements and facts: ``seconds``,
-    ``compute_seconds``, ``command``, ``created_utc``; see :mod:`replicate.output`). The output
-    folder is checked and held (:func:`replicate.output.folder_lock`) before anything is
-    computed."""
+    ``compute_seconds``, ``command``, ``created_utc``; see :mod:`replicate.output`). The
+    configuration is checked first (:func:`validate`), then the output folder is checked and
+    held (:func:`replicate.output.folder_lock`, re-entrant) before anything is computed."""
     t0 = time.perf_counter()
     cfg = replace(cfg, out=Path(out))
     name = spec.name_for(cfg)
-    with holding(out):
+    validate(spec, cfg)
+    with output.folder_lock(out):
+        for final in output.paths(out, name).values():
+            output.replaceable(final)  # a link or folder in the way: refused before the work
         run = output.run_facts(command or f"replicate {spec.name}")
         with progress.stage(name, count=False):
             data = spec.compute(cfg)
@@ -184,6 +229,10 @@ def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
             written = {"": staged.table(data.table, sparse=spec.sparse_columns)}
             for key, table in data.extra.items():
                 written[key] = staged.table(table, key, sparse=spec.sparse_columns)
+            for key, (rel, text) in data.files.items():
+                staged.member(key, rel, text)
+            for rel, text in data.companions.items():
+                staged.companion(rel, text)
             record = {
                 **output.provenance(),
                 "figure": name, "alias": spec.alias, "description": spec.summary,
@@ -201,54 +250,59 @@ def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
             raise
 
 
-#: Output roots this process holds (resolved paths), so that a spec whose compute runs another
-#: spec into the same folder (the claims ledger recomputing a missing figure) does not try to
-#: take the lock it already holds.
-_HELD: set[Path] = set()
+def holding(out: str | Path):
+    """:func:`replicate.output.folder_lock` on ``out`` (re-entrant within this process)."""
+    return output.folder_lock(out)
 
 
-@contextlib.contextmanager
-def holding(out: str | Path) -> Iterator[None]:
-    """:func:`replicate.output.folder_lock` on ``out``, re-entrant within this process."""
-    key = Path(out).resolve()
-    if key in _HELD:
-        yield
-        return
-    with output.folder_lock(out):
-        _HELD.add(key)
-        try:
-            yield
-        finally:
-            _HELD.discard(key)
+def failed(spec: FigureSpec, record: dict[str, Any]) -> str:
+    """Why a finished run of ``spec`` failed ("" if it did not; :attr:`FigureSpec.failure`)."""
+    return spec.failure(record) if spec.failure is not None else ""
 
 
-def load(spec: FigureSpec, out: str | Path = ".", name: str | None = None) -> FigureData:
-    """A figure's outputs read back from ``out`` (digests checked), as its plot takes them."""
-    loaded = output.load(name or spec.name, out)
+def load(spec: FigureSpec, out: str | Path = ".", name: str | None = None,
+         without: Collection[str] = ()) -> FigureData:
+    """A figure's outputs read back from ``out``: the sidecar checked against the spec's
+    schema (:func:`replicate.schemas.sidecar`), every file against its digest
+    (:func:`replicate.output.load`), as its plot takes them."""
+    loaded = output.load(name or spec.name, out, schema=schemas.sidecar(spec.record),
+                         without=without)
     tables = dict(loaded.tables)
-    return FigureData(tables.pop(""), loaded.record, tables)
+    return FigureData(tables.pop("", pd.DataFrame()), loaded.record, tables)
 
 
 def replot(spec: FigureSpec, out: str | Path = ".", name: str | None = None) -> dict[str, Any]:
     """Redraw a figure from its CSV(s) and sidecar under ``out`` without solving anything; the
-    PNG and the sidecar's record of it are replaced as one set, and the run record gains
-    ``replotted_utc``. Returns the record as :func:`run_figure` does."""
+    PNG (which need not be there: it is what a replot makes) and the sidecar's record of it are
+    replaced as one set, and the run record gains ``replotted_utc``. Returns the record as
+    :func:`run_figure` does."""
     name = name or spec.name
     with output.folder_lock(out):
-        data = load(spec, out, name)
+        data = load(spec, out, name, without=("png",))
         staged = output.OutputSet(Path(out), name)
         try:
-            staged.figure(spec.plot(data))
+            staged.figure(_drawn(spec, data, output.paths(out, name)["json"]))
             record = dict(data.meta)
             digests = dict(record.pop("digests", {}))
             outputs = dict(record.pop("outputs", {}))
-            staged.adopt({k: (output.file_of(out, name, k), digests.get(k, ""))
-                          for k in outputs if k not in ("png", "json")})
+            staged.adopt({k: (output.file_of(out, name, k, rel), digests.get(k, ""))
+                          for k, rel in outputs.items() if k not in ("png", "json")})
             run = {**(output.load_run(name, out) or {}), "replotted_utc": output.utc_now()}
             return staged.commit(record, run)
         except BaseException:
             staged.discard()
             raise
+
+
+def _drawn(spec: FigureSpec, data: FigureData, sidecar: Path):
+    """``spec.plot(data)`` for a set read back; a record that passed its schema but still
+    lacks what the plot reads (a table or value of the wrong shape) is the set's fault, not a
+    bug of the plot: :class:`replicate.output.InvalidOutput` naming the sidecar."""
+    try:
+        return spec.plot(data)
+    except (KeyError, IndexError, TypeError, ValueError, AttributeError) as exc:
+        raise output.InvalidOutput(f"{sidecar} and its tables do not hold what {spec.name} "
+                                   f"draws ({type(exc).__name__}: {exc})"[:300]) from None
 
 
 def physics_options() -> tuple[Option, ...]:

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import errno
 import os
-import pathlib
 import shutil
 import subprocess
 import time
@@ -110,14 +109,14 @@ def test_sigint_just_after_the_csv_is_replaced_leaves_one_whole_set(previous):
 
 def test_a_png_that_cannot_be_written_keeps_the_previous_set(previous, monkeypatch):
     before = snapshot(previous)
-    real = pathlib.Path.write_bytes
+    real = output.write_new  # every file the project makes is written by this one function
 
-    def full_disk(self, data):
-        if self.name.startswith(".solve.png."):
+    def full_disk(path, data):
+        if path.name.startswith(".solve.png."):
             raise OSError(errno.ENOSPC, "No space left on device")
-        return real(self, data)
+        return real(path, data)
 
-    monkeypatch.setattr(pathlib.Path, "write_bytes", full_disk)
+    monkeypatch.setattr(output, "write_new", full_disk)
     res = run_cli(["solve", *QUICK, "--kappa", "42.5", "--out", str(previous)])
     one_error_line(res, 2, "cannot write", "solve.png", "No space left")
     assert snapshot(previous) == before and not hidden_leftovers(previous)
@@ -143,11 +142,11 @@ def test_sigkill_while_saving_the_png_leaves_no_empty_png(previous):
     marker = previous.parent / "saving"
     png = previous / "figures" / "solve.png"
     old_png = png.read_bytes()
-    inject = ("import pathlib, time\n_write = pathlib.Path.write_bytes\n"
-              "def slow(self, data):\n    if self.name.startswith('.solve.png.'):\n"
-              "        _write(self, data[:len(data) // 2])\n"
+    inject = ("import time\nfrom replicate import output\n_write = output.write_new\n"
+              "def slow(path, data):\n    if path.name.startswith('.solve.png.'):\n"
+              "        _write(path, data[:len(data) // 2])\n"
               f"        open({str(marker)!r}, 'w').close()\n        time.sleep(60)\n"
-              "    return _write(self, data)\npathlib.Path.write_bytes = slow\n")
+              "    return _write(path, data)\noutput.write_new = slow\n")
     proc = subprocess.Popen([*cli_script(inject), "solve", *QUICK, "--kappa", "42.5", "--out",
                              str(previous)], env=ENV, stderr=subprocess.PIPE, text=True)
     try:
