@@ -331,7 +331,7 @@ def write_dat(path: Path, sol: Solution) -> None:
 def compile_fortran(folder: Path, sources: list[str], exe: str, auto_main: bool = True) -> float:
     """Compile Fortran files in ``folder`` into ``exe`` linked against AUTO's library objects
     (without AUTO's main program if ``auto_main`` is False); returns the compile time (s).
-    Raises RuntimeError with the compiler's message."""
+    Raises :class:`AutoError` with the compiler's message."""
     lib = sorted(str(p) for p in (auto_dir() / "lib").glob("*.o")
                  if auto_main or p.name != "main.o")
     t0 = time.perf_counter()
@@ -342,14 +342,26 @@ def compile_fortran(folder: Path, sources: list[str], exe: str, auto_main: bool 
     return time.perf_counter() - t0
 
 
+class AutoError(RuntimeError):
+    """gfortran or AUTO-07p failed (a compiler error, a crash, a time-out): one line."""
+
+
 def _run(cmd: list[str], folder: Path, stdin: str | None = None,
          timeout: float = 600.0) -> str:
+    """The standard output of ``cmd`` run in ``folder``; :class:`AutoError` with the tail of
+    its messages if it fails, cannot be started or runs past ``timeout`` seconds."""
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    res = subprocess.run(cmd, cwd=folder, input=stdin, capture_output=True, text=True,
-                         env=env, timeout=timeout)
+    what = " ".join(cmd[:2])
+    try:
+        res = subprocess.run(cmd, cwd=folder, input=stdin, capture_output=True, text=True,
+                             env=env, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise AutoError(f"{what} ran longer than {timeout:g} s") from None
+    except OSError as exc:
+        raise AutoError(f"{what} could not be run ({exc.strerror or exc})") from None
     if res.returncode != 0:
         tail = (res.stderr or res.stdout).strip().splitlines()[-5:]
-        raise RuntimeError(f"{' '.join(cmd[:2])} failed: {' | '.join(tail)}")
+        raise AutoError(f"{what} failed (exit status {res.returncode}): {' | '.join(tail)}")
     return res.stdout
 
 

@@ -35,9 +35,11 @@ from .pipeline import (
     FigureSpec,
     Option,
     RunConfig,
+    failed,
     physics_options,
     replot,
     run_figure,
+    validate,
 )
 from .solver import SolveError, SolverSettings
 
@@ -246,6 +248,9 @@ def make_command(spec: FigureSpec, name: str) -> click.Command:
                                              "seconds": record["seconds"]})))
         else:
             click.echo((spec.report or (lambda r: written_line(spec.name_for(cfg), r)))(record))
+        why = failed(spec, record)
+        if why:  # the set is written (it says what failed); the result fails: exit status 1
+            raise FigureError(why)
 
     opts = [click_option(o) for o in spec.options]
     if spec.json_result:
@@ -299,9 +304,9 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
     s_lo, s_hi = value_range(second, s_lo, s_hi, base, ("--second-from", "--second-to"))
     found = find_cusp(base, param, second, (s_lo, s_hi), SolverSettings(tol=tol), (lo, hi))
     c = found.cusp
-    if c is None:
-        raise ParameterError(f"no cusp of the {param} folds for {second} in "
-                             f"[{s_lo:g}, {s_hi:g}] {q2.unit}: {found.message}")
+    if c is None:  # a result (the search ran and found none), not bad input: exit status 1
+        raise FigureError(f"no cusp of the {param} folds for {second} in "
+                          f"[{s_lo:g}, {s_hi:g}] {q2.unit}: {found.message}")
     record = {"param": param, "second": second, "cusp": c.value2, "unit": q2.unit,
               "value_param": c.value1, "length_nm": c.length_nm, "rel_error": c.rel_error,
               "n_solves": found.n_solves, "seconds": found.seconds, "model": base.model}
@@ -317,33 +322,51 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
 @functools.partial(common_options, model_default=None)
 def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
     """Every figure in order (in a terminal: which one of how many, and what it is doing),
-    then a table of run times."""
+    then a table of run times. With --model, a command that cannot run with that model is
+    skipped (one Warning line each, before any work); the folder is held for the whole run."""
     from .registry import registry
 
-    specs = registry()
-    output.prepare(out)  # an unusable --out fails here, before the first progress line
-    shown = show_progress(quiet, verbose)
-    times = []
+    runs: list[tuple[FigureSpec, RunConfig | None]] = []
+    skipped: list[str] = []
+    for spec in registry():
+        if replot_only:
+            runs.append((spec, None))
+            continue
+        why = spec.refuses(model) if model else ""
+        if why:
+            skipped.append(why)
+            continue
+        cfg = replace(run_config(model or spec.default_model, quick, tol,
+                                 {o.name: o.default for o in spec.options}), out=Path(out))
+        validate(spec, cfg)  # every configuration checked before the first computation
+        runs.append((spec, cfg))
+    times, failures = [], []
     t0 = time.perf_counter()
-    with progress.stage("replicate all", total=len(specs), unit="figure") as line:
-        for spec in specs:
-            line.show(spec.name)
-            if replot_only:
-                started = time.perf_counter()
-                replot(spec, out, spec.name)
-                times.append((spec.name, time.perf_counter() - started))
-            else:
-                cfg = run_config(model or spec.default_model, quick, tol,
-                                 {o.name: o.default for o in spec.options}, shown)
-                record = run_figure(spec, cfg, out, command=f"replicate all ({spec.name})")
-                echo_warnings(record)
-                times.append((spec.name, record["seconds"]))
-            line.advance(now=spec.name)
+    with output.folder_lock(out):  # an unusable or busy --out fails here, before any work
+        for why in skipped:
+            click.echo(f"Warning: skipping {why}", err=True)
+        shown = show_progress(quiet, verbose)
+        with progress.stage("replicate all", total=len(runs), unit="figure") as line:
+            for spec, cfg in runs:
+                line.show(spec.name)
+                if cfg is None:
+                    started = time.perf_counter()
+                    replot(spec, out, spec.name)
+                    times.append((spec.name, time.perf_counter() - started))
+                else:
+                    record = run_figure(spec, replace(cfg, progress=shown), out,
+                                        command=f"replicate all ({spec.name})")
+                    echo_warnings(record)
+                    times.append((spec.name, record["seconds"]))
+                    failures += [why for why in [failed(spec, record)] if why]
+                line.advance(now=spec.name)
     width = max((len(n) for n, _ in times), default=6)
     click.echo(f"{'figure':<{width}}  seconds")
     for name, seconds in times:
         click.echo(f"{name:<{width}}  {seconds:7.1f}")
     click.echo(f"{'total':<{width}}  {time.perf_counter() - t0:7.1f}  -> {out}")
+    if failures:
+        raise FigureError("; ".join(failures))
 
 
 @cli.command("bench", short_help="Solver speed: cold and warm solves, sweep steps")

@@ -73,12 +73,16 @@ def kappa_for_barrier_pN_nm(barrier_pN_nm: float, kappa: float, target_kBT: floa
     return kappa * target_kBT * kbt / barrier_pN_nm
 
 
+#: The model variants with an energy landscape along the path, and why only they.
+LANDSCAPE_MODELS = ("variational",)
+LANDSCAPE_WHY = ("the thermal distribution needs an energy landscape along the path "
+                 "(published: f != dG0/dl, docs/landscape.md)")
+
+
 def require_landscape_model(model: str) -> None:
     """Raise ParameterError unless ``model`` has an energy landscape along the path."""
-    if model != "variational":
-        raise ParameterError("the thermal distribution needs an energy landscape along the "
-                             "path: use --model variational (published: f != dG0/dl, "
-                             "docs/landscape.md)")
+    if model not in LANDSCAPE_MODELS:
+        raise ParameterError(f"{LANDSCAPE_WHY}: use --model {' or '.join(LANDSCAPE_MODELS)}")
 
 
 # ---------------------------------------------------------------- the landscape on a grid

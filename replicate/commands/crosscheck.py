@@ -22,8 +22,8 @@ Table ``data/crosscheck.csv``: one row per fold (a case without folds: one row, 
 ``none``, its fold columns empty): case, model, kappa, D0, coat area, fold number, the
 project's and AUTO's lambda0 at the fold, their relative difference, the tip heights (the
 seconds of each go to the run record ``data/crosscheck.run.json`` and the final lines).
-Where AUTO-07p or gfortran is missing the command says so in one line and exits with status
-1.
+Where AUTO-07p or gfortran is missing or fails the command says so in one line and exits with
+status 1; so does a disagreement beyond the tolerance (after writing the set that shows it).
 """
 
 from __future__ import annotations
@@ -31,7 +31,15 @@ from __future__ import annotations
 import pandas as pd
 
 from .. import drawing
-from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
+from ..autocheck import (
+    CASES,
+    LAMBDA_RANGE,
+    AutoError,
+    Case,
+    CrossCheck,
+    auto_unavailable,
+    cross_check,
+)
 from ..model import Params
 from ..parameters import parameter, value_range
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
@@ -59,6 +67,11 @@ def cases(cfg: RunConfig) -> tuple[Case, ...]:
     return (Case(name, base, lo, hi, -1),)
 
 
+def check(cfg: RunConfig) -> None:
+    """The one case's lambda0 range and parameters, before any work (ParameterError)."""
+    cases(cfg)
+
+
 def rows(case: Case, check: CrossCheck) -> list[dict]:
     """The table rows of one case (one per fold; one row ``none`` without folds)."""
     b = case.base
@@ -84,7 +97,10 @@ def compute(cfg: RunConfig) -> FigureData:
         raise FigureError(f"AUTO cross-check unavailable: {reason}")
     table, summaries = [], []
     for case in cases(cfg):
-        check = cross_check(case.base, case.lo, case.hi, cfg.settings)
+        try:
+            check = cross_check(case.base, case.lo, case.hi, cfg.settings)
+        except AutoError as exc:
+            raise FigureError(f"AUTO cross-check of {case.name} failed: {exc}") from None
         table += rows(case, check)
         summaries.append({"case": case.name, "agrees": check.agrees(RTOL),
                           "project_seconds": check.project_seconds,
@@ -131,6 +147,16 @@ def plot(data: FigureData):
     return fig
 
 
+def failure(record: dict) -> str:
+    """A disagreement is a result that fails (exit status 1; the set is written)."""
+    r = record["result"]
+    if r["agree"]:
+        return ""
+    cases = ", ".join(c["case"] for c in r["cases"] if not c["agrees"])
+    return (f"crosscheck: the folds DISAGREE with AUTO-07p beyond {r['rtol']:g} (relative "
+            f"lambda0) in {cases}; see {record['outputs']['csv']}")
+
+
 def report(record: dict) -> str:
     r = record["result"]
     verdict = "all agree" if r["agree"] else "DISAGREE"
@@ -166,4 +192,6 @@ SPEC = FigureSpec(
     sparse=FOLD_COLUMNS,
     report=report,
     json_result="result",
+    failure=failure,
+    check=check,
 )

@@ -27,6 +27,8 @@ from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 from ..pulling import zeros_of
 from ..thermal import (
     BODY_TEMPERATURE_K,
+    LANDSCAPE_MODELS,
+    LANDSCAPE_WHY,
     TAIL_RATIO,
     PathTrace,
     ThermalPath,
@@ -343,6 +345,8 @@ def report(record: dict) -> str:
 
 SPEC = FigureSpec(
     default_model="variational",
+    models=LANDSCAPE_MODELS,
+    models_why=LANDSCAPE_WHY,
     name="thermal",
     alias="fluctuations",
     title="Thermal fluctuations of the tip height",
