@@ -27,6 +27,7 @@ import json
 import os
 import re
 import signal
+import stat
 import threading
 import time
 from collections.abc import Callable, Generator, Sequence
@@ -36,8 +37,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .output import atomic_write_text
+from . import output
 from .progress import stage
+from .schemas import CACHE_RECORD, problem
 
 #: Seconds to wait for a dask scheduler to answer, and for a cluster without workers to get
 #: one back (``--dask-timeout``).
@@ -46,6 +48,12 @@ DASK_TIMEOUT = 10.0
 
 class ParallelError(RuntimeError):
     """The tasks could not all be run (a lost worker, an unreachable cluster): one line."""
+
+
+class CacheError(output.OutputError):
+    """The cache folder cannot be used (not writable, full, a name too long) or holds, at a
+    task's name, something the cache did not write (a link, a folder): one line, exit status
+    2; it is never written through or replaced."""
 
 
 @dataclass(frozen=True)
@@ -122,25 +130,62 @@ Validator = Callable[[Task, dict[str, Any]], str]
 
 def cached_result(cache_dir: Path, task: Task, validate: Validator | None = None
                   ) -> tuple[dict[str, Any] | None, str]:
-    """(result, "") if the cache file of ``task`` is good: it parses (strict JSON, no NaN),
-    carries the task's key and the digest of its result, and ``validate`` accepts it; else
-    (None, why not) — "" as the reason when there is no file or it is of another key."""
+    """(result, "") if the cache file of ``task`` is good: a regular file of at most
+    :data:`replicate.output.MAX_RECORD_BYTES` that parses (strict JSON, no NaN), has the shape
+    of :data:`replicate.schemas.CACHE_RECORD`, carries the task's key and the digest of its
+    result, and ``validate`` accepts it; else (None, why not) — "" as the reason when there is
+    no file or it is of another key. :class:`CacheError` if the name holds anything but a
+    regular file (a link, a folder: not ours to read or replace)."""
     path = cache_path(cache_dir, task.name)
     try:
-        record = json.loads(path.read_bytes(), parse_constant=_no_constants)
+        raw = output.read_regular(path, output.MAX_RECORD_BYTES)
     except FileNotFoundError:
         return None, ""
-    except (OSError, ValueError) as exc:  # unreadable, binary, truncated, NaN
+    except output.InvalidOutput as exc:
+        if _foreign(path):
+            raise CacheError(f"--cache: {exc}; remove it (the cache holds only files it "
+                             "wrote)") from None
+        return None, "larger than any cache record"
+    try:
+        record = json.loads(raw, parse_constant=_no_constants)
+    except ValueError as exc:  # binary, truncated, NaN
         return None, f"unreadable ({type(exc).__name__})"
-    if not isinstance(record, dict) or "key" not in record:
-        return None, "not a cache record"
+    wrong = problem(record, CACHE_RECORD)
+    if wrong:
+        return None, f"not a cache record ({wrong})"
     if record["key"] != task.key:
         return None, ""  # another configuration's line: not an error, just not ours
-    result = record.get("result")
-    if not isinstance(result, dict) or record.get("digest") != result_digest(result):
+    result = record["result"]
+    if record["digest"] != result_digest(result):
         return None, "its content does not match its digest"
     why = validate(task, result) if validate is not None else ""
     return (None, why) if why else (result, "")
+
+
+def _foreign(path: Path) -> bool:
+    """Whether ``path`` is something other than a regular file (never ours to replace)."""
+    try:
+        return not stat.S_ISREG(os.lstat(path).st_mode)
+    except OSError:
+        return False
+
+
+def check_cache(cache_dir: Path) -> Path:
+    """``cache_dir`` created and writable (:func:`replicate.output.usable_folder`), holding no
+    entry that is not a regular file; :class:`CacheError` with one line otherwise. Run before
+    anything is computed."""
+    try:
+        folder = output.usable_folder(cache_dir, "--cache")
+        entries = list(folder.glob("*.json"))
+    except output.OutputError as exc:
+        raise CacheError(str(exc)) from None
+    except OSError as exc:
+        raise CacheError(f"--cache {cache_dir}: {exc.strerror or exc}") from None
+    for entry in entries:
+        if _foreign(entry):
+            raise CacheError(f"--cache: {entry} is not a file the cache wrote (a link or a "
+                             "folder); remove it")
+    return folder
 
 
 def load_cached(cache_dir: Path, task: Task, validate: Validator | None = None
@@ -151,11 +196,14 @@ def load_cached(cache_dir: Path, task: Task, validate: Validator | None = None
 
 def store(cache_dir: Path, task: Task, result: dict[str, Any]) -> None:
     """Write the result of ``task`` with its key and digest, atomically (a reader never sees
-    half a file)."""
+    half a file); :class:`CacheError` with one line if the disk refuses (full, read-only)."""
     record = {"key": task.key, "name": task.name, "digest": result_digest(result),
               "result": result}
-    atomic_write_text(cache_path(cache_dir, task.name),
-                      json.dumps(record, allow_nan=False, indent=1) + "\n")
+    path = cache_path(cache_dir, task.name)
+    try:
+        output.atomic_write_text(path, json.dumps(record, allow_nan=False, indent=1) + "\n")
+    except OSError as exc:
+        raise CacheError(f"--cache: cannot write {path} ({exc.strerror or exc})") from None
 
 
 def run_tasks(
@@ -193,6 +241,8 @@ def run_tasks(
     Raises:
         ParallelError: a local worker process died, a dask task was lost with its worker too
             often, or the cluster cannot be reached or has no workers (finished tasks are kept).
+        CacheError: the cache folder is unusable or holds a foreign entry (before anything is
+            computed), or a result cannot be written.
         ValueError: a malformed ``dask_address`` (before anything is computed).
     """
     t0 = time.perf_counter()
@@ -201,8 +251,7 @@ def run_tasks(
         raise ValueError("task names must be unique")
     if dask_address is not None:
         dask_address = check_dask_address(dask_address)
-    cache_dir = Path(cache_dir)
-    cache_dir.mkdir(parents=True, exist_ok=True)
+    cache_dir = check_cache(Path(cache_dir))
     report = RunReport()
     todo: list[Task] = []
     for task in tasks:
@@ -331,16 +380,23 @@ def _terminate_pool(pool: ProcessPoolExecutor) -> None:
             proc.kill()
 
 
-_ADDRESS = re.compile(r"(?:(tcp|tls|ws|wss)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})")
+_ADDRESS = re.compile(r"(?:([a-z]+)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})")
+#: The schemes of a scheduler address that work from this command (tls and wss need
+#: credentials it does not pass; inproc is a scheduler inside this very process).
+DASK_SCHEMES = ("tcp", "ws")
 
 
 def check_dask_address(address: str) -> str:
-    """``address`` as a scheduler address ``scheme://host:port`` (scheme tcp if none given),
-    or a scheduler in this process (``inproc://...``); ValueError with one line if it is not
-    of that form."""
-    if re.fullmatch(r"inproc://\S+", address):
-        return address
+    """``address`` as a scheduler address ``scheme://host:port`` with a scheme of
+    :data:`DASK_SCHEMES` (tcp if none given); ValueError with one line if it is not of that
+    form or names another scheme."""
     m = _ADDRESS.fullmatch(address.strip())
+    scheme = re.match(r"([a-z]+)://", address.strip())
+    if scheme and scheme[1] not in DASK_SCHEMES:
+        raise ValueError(f"--dask {address!r}: the {scheme[1]}:// scheme is not supported "
+                         f"here; expected {' or '.join(f'{s}://' for s in DASK_SCHEMES)}"
+                         "HOST:PORT, e.g. tcp://127.0.0.1:8786 (not a scheduler address "
+                         "this command can use)")
     if not m or not 0 < int(m[3]) < 65536:
         raise ValueError(f"--dask {address!r} is not a scheduler address; expected "
                          "[tcp://]HOST:PORT, e.g. tcp://127.0.0.1:8786")

@@ -73,6 +73,31 @@ def derenyi_force_pN(kappa: float, tension: float) -> float:
     return 2.0 * math.pi * math.sqrt(2.0 * kappa * tension)
 
 
+def max_tip_height_nm(params: Params) -> float:
+    """The largest tip height (nm) the patch can give a pulled tube: a bare tube of length l at
+    the boundary tension lambda0 has radius sqrt(kappa / (2 lambda0)) and area 2 pi r l, and
+    past A_domain / (2 pi r) it would hold the whole patch (3,473 nm at the defaults), where a
+    patch of a larger membrane under tension lambda0 is no longer the model. 0 at lambda0 = 0
+    (no tube of finite radius)."""
+    if params.lambda0 <= 0.0:
+        return 0.0
+    radius = math.sqrt(params.kappa / (2.0 * params.lambda0))
+    return params.domain_area / (2.0 * math.pi * radius)
+
+
+def check_tip_heights(params: Params, l_max_nm: float, l_min_nm: float | None = None) -> None:
+    """ParameterError unless ``l_max_nm`` and ``l_min_nm`` (nm) lie within the patch's reach,
+    -:func:`max_tip_height_nm` .. +:func:`max_tip_height_nm` (checked before any solve; that
+    l_max is above the free state and l_min below it is known only after solving it)."""
+    reach = max_tip_height_nm(params)
+    why = (f"|l| <= {reach:.6g} nm, the length of a tube at lambda0 = {params.lambda0:g} "
+           f"pN/nm that holds the whole patch of {params.domain_area:g} nm^2" if reach else
+           "none: at lambda0 = 0 a tube has no finite radius (pull needs lambda0 > 0)")
+    for name, value in (("l_max", l_max_nm), ("l_min", l_min_nm)):
+        if value is not None and not abs(value) <= reach:
+            raise _range_error(name, value, why)
+
+
 def force_pN(sol: Solution) -> float:
     """Pole force f (pN) of a state, positive when it pulls the tip out (0 for a free state)."""
     return sol.pole_force_tilde * force_scale_pN(sol.params)
@@ -569,10 +594,12 @@ def pull(params: Params, l_max_nm: float, *, l_min_nm: float | None = None,
     ``published`` -L(0) is not the conserved axial force; the summary warns).
 
     Raises:
-        ParameterError: if ``l_max_nm`` is not above the free tip height or ``l_min_nm`` not
-            below it.
+        ParameterError: if a tip height is beyond the patch's reach (:func:`check_tip_heights`,
+            before any solve), ``l_max_nm`` is not above the free tip height or ``l_min_nm``
+            not below it.
     """
     settings = settings or SolverSettings()
+    check_tip_heights(params, l_max_nm, l_min_nm)
     t0 = time.perf_counter()
     family = PullFamily(params, settings, edge)
     start = equilibrium(params, settings=settings)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from .. import drawing
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
-from ..pulling import pull
+from ..pulling import check_tip_heights, pull
 from ..solver import EDGES
 
 #: Default largest tip height (nm): well past the dome at the default parameters (l ~ 110 nm).
@@ -28,6 +28,11 @@ def compute(cfg: RunConfig) -> FigureData:
     meta = {"parameters": params.as_dict(), "solver": cfg.settings.as_dict(), "edge": o["edge"],
             "result": r.summary()}
     return FigureData(r.table(), meta)
+
+
+def check(cfg: RunConfig) -> None:
+    """The parameters and the tip heights within the patch's reach, before any work."""
+    check_tip_heights(physics_params(cfg), cfg.options["l_max"], cfg.options.get("l_min"))
 
 
 def plot(data: FigureData):
@@ -90,7 +95,8 @@ SPEC = FigureSpec(
     options=(
         *physics_options(),
         Option("l_max", "float", L_MAX_NM, "Largest tip height l (nm); must exceed the free "
-               "state's.", bounds=(0.0, None)),
+               "state's, and stay within the patch's reach (the length of a tube at lambda0 "
+               "holding the whole patch: 3,473 nm at the defaults).", bounds=(0.0, None)),
         Option("l_min", "float", None, "Also trace down to this tip height (nm, below the free "
                "state's) [default: start at the free state]."),
         Option("edge", "choice", "natural", "Edge condition: 'natural' (radial traction = "
@@ -100,4 +106,5 @@ SPEC = FigureSpec(
     in_all=False,
     report=report,
     json_result="result",
+    check=check,
 )

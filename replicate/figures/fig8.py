@@ -57,7 +57,13 @@ import pandas as pd
 from .. import drawing
 from ..branches import branch
 from ..model import ParameterError
-from ..parallel import DASK_TIMEOUT, ParallelError, check_dask_address, default_workers
+from ..parallel import (
+    DASK_TIMEOUT,
+    ParallelError,
+    check_cache,
+    check_dask_address,
+    default_workers,
+)
 from ..parameters import NAMES, parameter
 from ..phase_grid import Line, Plane, lines_of, planes, run_boundaries, run_lines
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
@@ -223,6 +229,19 @@ def cached_other_planes(cfg: RunConfig, selected: tuple[Plane, ...], n: int
     planes_kept = {ln.plane for ln in kept}
     return kept, results, {k: v for k, v in bounds.items() if k[:-len("_boundary")] in
                            planes_kept}
+
+
+def check(cfg: RunConfig) -> None:
+    """The options as a whole, before any work: the planes named, the --dask address, a given
+    --cache folder usable and holding nothing but cache files (ParameterError, OutputError)."""
+    selected_planes(cfg)
+    if cfg.options.get("dask_address") is not None:
+        try:
+            check_dask_address(cfg.options["dask_address"])
+        except ValueError as exc:
+            raise ParameterError(str(exc)) from None
+    if cfg.options.get("cache"):
+        check_cache(_cache_dir(cfg))
 
 
 def resolution(cfg: RunConfig) -> int:
@@ -446,6 +465,7 @@ SPEC = FigureSpec(
              "(fold) BVP, good to ~2e-6 relative at tol 1e-4 (AUTO-07p agrees to 1.2e-6); "
              "steepest changes of lines without folds only to one grid step.",
     options=OPTIONS,
+    check=check,
 )
 
 __all__ = ["SPEC", "tables", "compute", "plot"]
