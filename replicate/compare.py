@@ -73,10 +73,10 @@ NUMERICS = re.compile(r"^(relerr_|ref_spread_|rel_diff|relchange_|length_diff_nm
 PROSE = frozenset({"reason", "verification", "note", "evidence", "claim", "changes", "text",
                    "message", "stop_reason", "table", "protocol", "failed_points_policy"})
 #: Sidecar keys that describe the set rather than its findings (never compared as findings):
-#: its files and their digests (``beside``: of files written beside the set, the ledger's
-#: README section and findings), versions, texts, settings (``config``: compared as a whole,
-#: a difference is reported).
-BOOKKEEPING = frozenset({"outputs", "digests", "beside", "replicate_version", "python",
+#: its files and their digests (``generated``: the digests the ledger's README section and
+#: docs page must have, whose content its tables hold), versions, texts, settings (``config``:
+#: compared as a whole, a difference is reported).
+BOOKKEEPING = frozenset({"outputs", "digests", "generated", "replicate_version", "python",
                          "libraries", "description", "accuracy", "config", "figure", "alias"})
 #: Significant digits to which input values are rounded when rows are matched on them.
 KEY_DIGITS = 6
@@ -738,10 +738,21 @@ def _load(folder: Path, name: str) -> output.Loaded:
         raise CompareError(str(exc)) from None
 
 
+def read_table(path: Path) -> pd.DataFrame:
+    """A CSV table the user names (links followed; a regular file of at most
+    :data:`replicate.output.MAX_TABLE_BYTES`); CompareError in one line otherwise."""
+    try:
+        data = output.read_regular(path, output.MAX_TABLE_BYTES, follow=True)
+        return output.read_csv_text(data.decode())
+    except (OSError, output.OutputError, UnicodeDecodeError, pd.errors.ParserError,
+            pd.errors.EmptyDataError) as exc:
+        raise CompareError(f"cannot read {path} as a CSV table ({exc})") from None
+
+
 def _study(paths: Iterable[Path]) -> pd.DataFrame | None:
     for p in paths:
         if p.is_file():
-            return output.read_csv_text(p.read_text())
+            return read_table(p)
     return None
 
 
@@ -802,12 +813,7 @@ def compare_files(a: Path, b: Path, rtol: float | None = None, partial: bool = F
                   accuracy: Path | None = None) -> Comparison:
     """Table A against table B (two CSV files: a figure's or a user's own)."""
     res = Comparison(str(a), str(b))
-    tables = []
-    for p in (a, b):
-        try:
-            tables.append(output.read_csv_text(p.read_text()))
-        except (OSError, UnicodeDecodeError, pd.errors.ParserError) as exc:
-            raise CompareError(f"cannot read {p} as a CSV table ({exc})") from None
+    tables = [read_table(p) for p in (a, b)]
     sides = [sidecar_of(a), sidecar_of(b)]
     study = _study([accuracy] if accuracy else [a.parent / "accuracy.csv",
                                                 b.parent / "accuracy.csv"])

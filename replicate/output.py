@@ -10,7 +10,12 @@ moves them into place together at the end, the sidecar last, naming the SHA-256 
 file; while it moves them, SIGINT and SIGTERM wait, and if a move fails the previous set is put
 back. An interrupted or failed run leaves the previous set untouched, or (only if killed
 mid-move) no sidecar, never a sidecar beside files of another run; what a killed run left
-(temporary and backup files) is removed by the next command in the folder.
+(temporary and backup files, each written down in the folder lock's journal before it is made)
+is removed by the next command in the folder, and nothing else is: a user's own ``.x.tmp`` is
+never touched. Files are made new (``O_EXCL``, never through a link) and renamed into place;
+a link, folder or device at one of a set's names is refused, never written through.
+Everything read back is a regular file read with a size bound (:func:`read_regular`) and every
+JSON record is checked against its schema (:mod:`replicate.schemas`) before it is used.
 :func:`folder_lock` keeps a second command out of a folder another one is writing to: it fails
 at once with one line (:class:`OutputError`). :func:`load` reads a set back where it is (even
 if the folder was moved) and checks the digests. Any OSError while writing is an
@@ -108,14 +113,16 @@ def prepare(out: str | Path) -> Path:
 PROBE_BYTES = 4096
 
 
-def usable_folder(folder: str | Path, option: str, subfolders: tuple[str, ...] = ()) -> Path:
-    """``folder`` (created, with ``subfolders``) after checking that a file can be written
-    there (:data:`PROBE_BYTES`, synced); :class:`OutputError` naming ``option`` otherwise."""
+def usable_folder(folder: str | Path, option: str, subfolders: tuple[str, ...] = (),
+                  parents: bool = False) -> Path:
+    """``folder`` (created, with ``subfolders``; with its missing parents if ``parents``) after
+    checking that a file can be written there (:data:`PROBE_BYTES`, synced);
+    :class:`OutputError` naming ``option`` otherwise."""
     root = Path(folder)
     try:
         if root.exists() and not root.is_dir():
             raise OutputError(f"{option} {root} is not a folder")
-        if not root.exists() and not root.parent.is_dir():
+        if not parents and not root.exists() and not root.parent.is_dir():
             why = "is not a folder" if root.parent.exists() else "does not exist"
             raise OutputError(f"{option} {root}: its parent folder {root.parent} {why}")
         for sub in subfolders or ("",):

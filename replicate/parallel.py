@@ -175,7 +175,7 @@ def check_cache(cache_dir: Path) -> Path:
     entry that is not a regular file; :class:`CacheError` with one line otherwise. Run before
     anything is computed."""
     try:
-        folder = output.usable_folder(cache_dir, "--cache")
+        folder = output.usable_folder(cache_dir, "--cache", parents=True)
         entries = list(folder.glob("*.json"))
     except output.OutputError as exc:
         raise CacheError(str(exc)) from None

@@ -47,6 +47,8 @@ class Option:
             (closed; ``None``: unbounded), checked on the command line with finiteness (no
             NaN or +-inf) by :class:`replicate.click_types.Number`.
         cli_name: the command-line spelling when it is not ``--name`` (e.g. ``--dask``).
+        recorded: whether its value goes into the sidecar's ``config`` (False for an option
+            that changes what is done beside the set, not the set: ``claims --readme``).
     """
 
     name: str
@@ -56,6 +58,7 @@ class Option:
     choices: tuple[str, ...] = ()
     bounds: tuple[float | None, float | None] | None = None
     cli_name: str = ""
+    recorded: bool = True
 
 
 @dataclass(frozen=True)
@@ -131,8 +134,8 @@ class FigureSpec:
             the others); models_why: why not the others (for the message).
         check: the check of its options as a whole (ranges, files, addresses) run before any
             work, before the output folder is even touched: ParameterError or OutputError
-            with one line (exit status 2). The options one by one are checked on the command
-            line (:class:`Option` bounds).
+            with one line (exit status 2); what it returns is ignored. The options one by one
+            are checked on the command line (:class:`Option` bounds).
         record: the shape of its own sidecar fields that its plot and final line read
             (:func:`replicate.schemas.sidecar`), checked before a sidecar read back is used.
         failure: what makes a finished result fail, from its record ("" if it does not): the
@@ -158,7 +161,7 @@ class FigureSpec:
     title: str = ""
     models: tuple[str, ...] = tuple(sorted(F_L))
     models_why: str = ""
-    check: Callable[[RunConfig], None] | None = None
+    check: Callable[[RunConfig], Any] | None = None
     record: Mapping[str, Any] = field(default_factory=dict)
     failure: Callable[[dict[str, Any]], str] | None = None
 
@@ -183,6 +186,12 @@ class FigureSpec:
             return ""
         return (f"{self.name} runs with --model {' or '.join(self.models)} only"
                 + (f": {self.models_why}" if self.models_why else ""))
+
+    def config_of(self, cfg: RunConfig) -> dict[str, Any]:
+        """The sidecar's ``config``: the run's configuration without the options that are
+        not :attr:`Option.recorded`."""
+        hidden = {o.name for o in self.options if not o.recorded}
+        return {k: v for k, v in cfg.as_dict().items() if k not in hidden}
 
     def name_for(self, cfg: RunConfig) -> str:
         return self.output_name(cfg) if self.output_name else self.name
@@ -236,7 +245,7 @@ def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
             record = {
                 **output.provenance(),
                 "figure": name, "alias": spec.alias, "description": spec.summary,
-                "accuracy": spec.accuracy, "config": cfg.as_dict(), **data.meta,
+                "accuracy": spec.accuracy, "config": spec.config_of(cfg), **data.meta,
             }
             # plot from what a reader of the files sees (the figure --replot redraws)
             seen = FigureData(output.read_csv_text(written.pop("")),
@@ -316,3 +325,9 @@ def physics_options() -> tuple[Option, ...]:
 def physics_params(cfg: RunConfig) -> Params:
     """The :class:`~replicate.model.Params` of a command with :func:`physics_options`."""
     return Params(model=cfg.model, **{k: cfg.options[k] for k in NAMES})
+
+
+def check_physics(cfg: RunConfig) -> None:
+    """The :attr:`FigureSpec.check` of a command whose options are :func:`physics_options`:
+    they make valid parameters together (coat area below the domain's, ...)."""
+    physics_params(cfg)

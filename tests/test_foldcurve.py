@@ -198,7 +198,7 @@ def test_cusp_cli(tmp_path):
     assert last.rstrip().endswith("s; nothing written)")
     res = CliRunner().invoke(cli, ["cusp", "--kappa", "168", "--from", "0.005",
                                    "--second-from", "0.016", "--second-to", "0.017"])
-    assert res.exit_code == 2 and "no cusp" in res.output
+    assert res.exit_code == 1 and "no cusp" in res.output  # a result, not bad input
 
 
 @pytest.mark.slow

@@ -124,7 +124,7 @@ def test_a_killed_local_worker_is_one_line_and_keeps_the_finished_lines(tmp_path
 
 @pytest.mark.parametrize("address, expected", [
     ("tcp://127.0.0.1:8786", "tcp://127.0.0.1:8786"), ("localhost:8786", "tcp://localhost:8786"),
-    ("tls://[::1]:99", "tls://[::1]:99"), ("inproc://10.0.0.1/123/1", "inproc://10.0.0.1/123/1"),
+    ("ws://[::1]:99", "ws://[::1]:99"),  # tls:// and inproc:// are refused (test_no_loss)
 ])
 def test_dask_addresses_are_normalised(address, expected):
     assert check_dask_address(address) == expected

@@ -3,8 +3,9 @@
 Every claim of :mod:`replicate.ledger.catalog` (each cited by its lines of the paper's source) is
 judged for the ``published`` and the ``variational`` model by its reading
 (:mod:`replicate.ledger`). Published values come from the figure outputs under ``--out`` (each
-read back with its digests; a missing one is computed into ``--out`` first with the same
-settings, and the sidecar says which were read and which recomputed); variational ones from
+read back with its digests and its sidecar's schema checked; a missing one is computed into
+``--out`` first with the same settings, one that fails its check is refused in one line unless
+``--recompute``, and the sidecar says which were read and which recomputed); variational ones from
 ``data/models.*``, from Figs 6 and S1 computed here for that model, and from the computations of
 :mod:`replicate.studies` (fold curves, a lambda0 grid on Fig 3's panels, Fig 7's curves, the
 domain-size study), written beside the ledger.
@@ -13,10 +14,13 @@ Outputs: ``data/claims.csv`` (:data:`replicate.ledger.COLUMNS`), ``data/claims_<
 (what the ledger computed: ``variational`` grid, ``foldcurves``, ``domain``, ``fig6_variational``,
 ``fig7_variational``, ``figS1_variational``), the sidecar (counts per verdict and model, what was
 read or recomputed, the computations' results and times, the rules' thresholds) and a figure
-(verdict counts per model and figure). Beside the set, from the tables as written:
+(verdict counts per model and figure). Members of the set too, from the tables as written:
 ``data/findings.csv`` (the project's own findings, :mod:`replicate.ledger.findings`) and
 ``data/claims.md`` (both tables in Markdown). ``--readme`` also rewrites the findings section of
-``README.md`` in ``--out`` and ``docs/paper_claims.md`` (from the catalogue).
+``README.md`` in ``--out`` and ``docs/paper_claims.md`` (from the catalogue) in the same commit
+(a Ctrl-C leaves both sides as they were); they are not files of the set, but the sidecar
+records the digests they must have (``generated``) with or without ``--readme``, so it is the
+same either way.
 """
 
 from __future__ import annotations
@@ -26,37 +30,32 @@ from pathlib import Path
 import numpy as np
 
 from .. import drawing, ledger, output
-from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
+from ..pipeline import FigureData, FigureSpec, Option, RunConfig
 
 COLORS = {"reproduced": "#4daf4a", "partly": "#ffcc33", "contradicted": "#e41a1c",
           "not_testable": "#bbbbbb"}
 FINDINGS_CSV, CLAIMS_MD, DOCS_MD = "data/findings.csv", "data/claims.md", "docs/paper_claims.md"
+README = "README.md"
 
 
 def compute(cfg: RunConfig) -> FigureData:
     src = ledger.Sources(cfg)
     table = ledger.judge_all(src, ledger.CLAIMS)
     findings = ledger.find_all(src)
-    out = Path(cfg.out)
-    # every table as the writer will take it (it refuses NaN in converged rows) before any
-    # file beside the set is written
     claims_csv, findings_csv = output.csv_text(table), output.csv_text(findings)
-    for extra in src.tables.values():
-        output.csv_text(extra, SPEC.sparse_columns)
-    written = {FINDINGS_CSV: findings_csv,
-               CLAIMS_MD: ledger.claims_markdown(output.read_csv_text(claims_csv),
-                                                 output.read_csv_text(findings_csv))}
+    claims_read, findings_read = (output.read_csv_text(t) for t in (claims_csv, findings_csv))
+    # the README's section and the catalogue's docs page: their digests are always recorded,
+    # so the sidecar is the same whether or not --readme writes them
+    section, docs = ledger.readme_section(claims_read, findings_read), ledger.docs_markdown()
+    companions = {}
     if cfg.options.get("readme"):
-        write_readme(out / "README.md", claims_csv, findings_csv)
-        written[DOCS_MD] = ledger.docs_markdown()
-    for rel, text in written.items():
-        (out / rel).parent.mkdir(parents=True, exist_ok=True)
-        output.atomic_write_text(out / rel, text)
+        companions = {README: readme_with(Path(cfg.out) / README, section), DOCS_MD: docs}
     meta = {
         "counts": ledger.counts(table),
         "headline": list(ledger.HEADLINE),
         "findings": {"rows": len(findings), "csv": FINDINGS_CSV},
-        "beside": {rel: output.sha256(text.encode()) for rel, text in written.items()},
+        "generated": {"readme_section_sha256": output.sha256(section.encode()),
+                      DOCS_MD: output.sha256(docs.encode())},
         "sources": {"read": src.read, "recomputed": src.recomputed,
                     "computed_here": sorted(src.seconds)},
         "computation_seconds": src.seconds,
@@ -67,21 +66,48 @@ def compute(cfg: RunConfig) -> FigureData:
                                  for k, (v, why) in ledger.THRESHOLDS.items()},
                   "trend_noise": ledger.TREND_NOISE},
     }
-    return FigureData(table, meta, dict(src.tables))
+    files = {"csv_findings": (FINDINGS_CSV, findings_csv),
+             "markdown": (CLAIMS_MD, ledger.claims_markdown(claims_read, findings_read))}
+    return FigureData(table, meta, dict(src.tables), files, companions)
+
+
+def check(cfg: RunConfig) -> None:
+    """Before any work: with --readme, README.md in --out is a regular file with the findings
+    section's markers, and docs/paper_claims.md is a regular file or absent (OutputError)."""
+    if not cfg.options.get("readme"):
+        return
+    path = Path(cfg.out) / README
+    readme_with(path, "")
+    output.replaceable(path)
+    output.replaceable(Path(cfg.out) / DOCS_MD)
+
+
+def readme_with(path: Path, section: str) -> str:
+    """The text of the README at ``path`` with its findings section replaced by ``section``;
+    OutputError in one line if there is no README there, it is not a regular file of text, or
+    it has no section markers."""
+    try:
+        text = output.read_regular(path, output.MAX_RECORD_BYTES, follow=False).decode()
+    except FileNotFoundError:
+        raise output.OutputError(f"--readme: no {path} (the README whose findings section "
+                                 "it rewrites)") from None
+    except UnicodeDecodeError:
+        raise output.OutputError(f"--readme: {path} is not text") from None
+    except output.InvalidOutput as exc:
+        raise output.OutputError(f"--readme: {exc}") from None
+    try:
+        return ledger.with_readme_section(text, section)
+    except ValueError as exc:
+        raise output.OutputError(f"--readme: {path}: {exc}") from None
 
 
 def write_readme(path: Path, claims_csv: str, findings_csv: str) -> None:
     """Replace the findings section of the README at ``path`` by the one generated from the
-    ledger's and the findings' CSV text."""
-    if not path.exists():
-        raise FigureError(f"--readme: no {path}")
+    ledger's and the findings' CSV text (outside a claims run, which commits it with its
+    set)."""
     section = ledger.readme_section(output.read_csv_text(claims_csv),
                                     output.read_csv_text(findings_csv))
-    try:
-        text = ledger.with_readme_section(path.read_text(), section)
-    except ValueError as exc:
-        raise FigureError(f"--readme: {path}: {exc}") from None
-    output.atomic_write_text(path, text)
+    output.atomic_write_text(path, readme_with(path, section))
 
 
 def plot(data: FigureData):
@@ -134,8 +160,13 @@ SPEC = FigureSpec(
              "are interpolated along fold curves traced by continuation (points ~1e-4 1/nm "
              "apart); the rest as in the figures read.",
     options=(Option("readme", "flag", False, "Rewrite the findings section of README.md and "
-                    "docs/paper_claims.md in --out from the ledger and the catalogue."),),
+                    "docs/paper_claims.md in --out from the ledger and the catalogue, in the "
+                    "same commit as the ledger's files.", recorded=False),
+             Option("recompute", "flag", False, "Recompute a figure whose outputs under --out "
+                    "fail their check (edited, of another run, incomplete) instead of "
+                    "refusing them; missing ones are always computed.", recorded=False)),
     report=report,
+    check=check,
 )
 
 __all__ = ["SPEC", "compute", "plot", "write_readme"]

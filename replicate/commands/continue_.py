@@ -25,10 +25,16 @@ from ..pipeline import (
 from ..rows import curve_summary, curve_table
 
 
+def trace_range(cfg: RunConfig) -> tuple[float, float]:
+    """The range of the traced parameter (--from, --to; default the paper's), checked at the
+    other parameters (ParameterError): the spec's check, before any work, and compute's."""
+    return value_range(cfg.options["param"], cfg.options.get("lo"), cfg.options.get("hi"),
+                       physics_params(cfg), ("--from", "--to"))
+
+
 def compute(cfg: RunConfig) -> FigureData:
     param, base = cfg.options["param"], physics_params(cfg)
-    lo, hi = value_range(param, cfg.options.get("lo"), cfg.options.get("hi"), base,
-                         ("--from", "--to"))
+    lo, hi = trace_range(cfg)
     an = membrane.curve(base, param, lo, hi, cfg.settings, stability=cfg.options["stability"])
     summary = curve_summary(an)
     stopped = None if an.branch.complete else an.branch.points[-1].value
@@ -110,4 +116,5 @@ SPEC = FigureSpec(
     sparse=("second_variation_min",),
     report=report,
     json_result="result",
+    check=trace_range,
 )

@@ -35,15 +35,24 @@ from ..pipeline import (
 )
 
 
-def compute(cfg: RunConfig) -> FigureData:
+def ranges(cfg: RunConfig) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The ranges of --second and of --param, checked at the other parameters
+    (ParameterError): the spec's check, before any work, and compute's."""
     o = cfg.options
     p1, p2 = o["param"], o["second"]
     if p1 == p2:
         raise ParameterError(f"--second must differ from --param (both {p1})")
     base = physics_params(cfg)
-    second = value_range(p2, o.get("lo"), o.get("hi"), base, ("--from", "--to"))
-    first = value_range(p1, o.get("param_lo"), o.get("param_hi"), base,
-                        ("--param-from", "--param-to"))
+    return (value_range(p2, o.get("lo"), o.get("hi"), base, ("--from", "--to")),
+            value_range(p1, o.get("param_lo"), o.get("param_hi"), base,
+                        ("--param-from", "--param-to")))
+
+
+def compute(cfg: RunConfig) -> FigureData:
+    o = cfg.options
+    p1, p2 = o["param"], o["second"]
+    base = physics_params(cfg)
+    second, first = ranges(cfg)
     fc = fold_curve(base, p1, p2, second, cfg.settings, first)
     result = {**fc.summary(), "model": base.model, "found": fc.has_folds}
     meta = {"parameters": base.as_dict(), "solver": cfg.settings.as_dict(), "result": result}
@@ -178,4 +187,5 @@ SPEC = FigureSpec(
     output_name=lambda cfg: f"folds_{cfg.options['param']}_{cfg.options['second']}",
     report=report,
     json_result="result",
+    check=ranges,
 )

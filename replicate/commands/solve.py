@@ -11,7 +11,14 @@ import pandas as pd
 from .. import drawing, output
 from ..membrane import equilibrium
 from ..model import coat_profiles, curvatures
-from ..pipeline import FigureData, FigureSpec, RunConfig, physics_options, physics_params
+from ..pipeline import (
+    FigureData,
+    FigureSpec,
+    RunConfig,
+    check_physics,
+    physics_options,
+    physics_params,
+)
 from ..solver import Solution
 
 
@@ -80,4 +87,5 @@ SPEC = FigureSpec(
     in_all=False,
     report=report,
     json_result="result",
+    check=check_physics,
 )

@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import re
@@ -74,18 +75,30 @@ def csv_evidence(path: str, columns: Sequence[str], rows: str = "") -> str:
 def evidence_exists(out: str | Path, entry: str) -> str:
     """'' if the evidence entry resolves under ``out`` (the file exists and so does the key
     path or every named column), else what is missing."""
+    from ..output import MAX_RECORD_BYTES, MAX_TABLE_BYTES, OutputError, read_regular
+
     path, _, where = entry.partition(": ")
     file = Path(out) / path
-    if not file.exists():
+    try:
+        data = read_regular(file, MAX_RECORD_BYTES if path.endswith(".json") else
+                            MAX_TABLE_BYTES)
+    except FileNotFoundError:
         return f"{path} does not exist"
+    except OutputError as exc:
+        return str(exc)
     if path.endswith(".json"):
         try:
-            resolve(json.loads(file.read_text()), where)
+            resolve(json.loads(data), where)
         except Missing as exc:
             return f"{path}: {exc}"
+        except ValueError:
+            return f"{path} is not JSON"
         return ""
     cols, _, rows = where.partition(" (rows: ")
-    header = set(pd.read_csv(file, nrows=0).columns)
+    try:
+        header = set(pd.read_csv(io.BytesIO(data), nrows=0).columns)
+    except (ValueError, pd.errors.ParserError):
+        return f"{path} is not a table"
     named = [c.strip() for c in cols.split(",")]
     named += re.findall(r"(\w+) (?:==|!=|>=|<=|in) ", rows)
     missing = [c for c in named if c not in header]

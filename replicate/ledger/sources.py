@@ -21,7 +21,7 @@ from .. import output, studies
 from ..figures import fig7
 from ..foldcurve import FoldCurve
 from ..model import ModelVariant, ParameterError
-from ..output import OutputError
+from ..output import InvalidOutput, MissingOutput, OutputError
 from ..pipeline import FigureData, FigureError, FigureSpec, RunConfig, load, run_figure
 from ..registry import specs
 from ..solver import SolveError
@@ -74,18 +74,25 @@ class Sources:
         return self.cfg.settings
 
     def output(self, name: str) -> FigureData:
-        """The outputs ``data/<name>.*`` under ``cfg.out``; if missing, computed there first
-        with the spec's default model, the run's quick flag and solver settings and the spec's
-        default options (Missing for :data:`OPTIONAL` outputs, which are never computed)."""
+        """The outputs ``data/<name>.*`` under ``cfg.out``, read back with their checks (the
+        sidecar's schema, every file's digest). Missing: computed there first with the spec's
+        default model, the run's quick flag and solver settings and the spec's default options
+        (Missing for :data:`OPTIONAL` outputs, which are never computed). Present but failing
+        its check: refused (:class:`~replicate.output.InvalidOutput`, one line naming the
+        file; the ledger never overwrites what it did not make) unless the run has
+        ``recompute`` (then computed as if missing; an optional one is then not read)."""
         if name not in self._outputs:
-            spec = spec_of(name) if name not in OPTIONAL else None
+            spec = spec_of(name)
             try:
-                data = load(spec, self.cfg.out, name) if spec else _load_optional(name,
-                                                                                  self.cfg.out)
-            except OutputError:
-                if spec is None:
-                    raise Missing(f"no data/{name}.json (run `replicate {name}`; the ledger "
-                                  "does not make it)") from None
+                data = load(spec, self.cfg.out, name)
+            except OutputError as exc:
+                invalid = not isinstance(exc, MissingOutput)
+                if invalid and not self.cfg.options.get("recompute"):
+                    raise InvalidOutput(f"{exc}; the ledger does not overwrite it: remove "
+                                        "the set or rerun with --recompute") from None
+                if name in OPTIONAL:
+                    raise Missing(f"{'an invalid' if invalid else 'no'} data/{name}.json (run "
+                                  f"`replicate {name}`; the ledger does not make it)") from None
                 cfg = RunConfig(model=spec.default_model, quick=self.cfg.quick,
                                 settings=self.settings, progress=self.cfg.progress,
                                 options={o.name: o.default for o in spec.options})
@@ -196,12 +203,6 @@ class Sources:
         without solving anything) and return it."""
         self.computed.setdefault(key, output._jsonable(value))
         return self.computed[key]
-
-
-def _load_optional(name: str, out) -> FigureData:
-    loaded = output.load(name, out)
-    tables = dict(loaded.tables)
-    return FigureData(tables.pop("", pd.DataFrame()), loaded.record, tables)
 
 
 def flag(col: pd.Series) -> pd.Series:
