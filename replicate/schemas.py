@@ -52,6 +52,10 @@ def mapping(values: Mapping[str, Any]) -> dict[str, Any]:
 RELATIVE_PATH: dict[str, Any] = {"type": "string", "minLength": 1,
                                  "pattern": r"^(?!/)(?!(.*/)?\.\.(/|$))[^\x00\\]+$"}
 
+#: The physical parameters a command records (``Params.as_dict``), as its plot reads them.
+PARAMETERS_RECORD: dict[str, Any] = obj(kappa=NUMBER, lambda0=NUMBER, d0=NUMBER,
+                                        coat_area=NUMBER, model=STRING)
+
 #: What the machinery reads of every sidecar (:func:`replicate.output.load`): the files of the
 #: set and their digests; the provenance and configuration are typed where present.
 SIDECAR: dict[str, Any] = obj(
@@ -123,6 +127,6 @@ def problem(value: Any, schema: Mapping[str, Any]) -> str:
     return "" if error is None else _say(error)
 
 
-__all__ = ["SIDECAR", "CONFIG", "RUN_RECORD", "CACHE_RECORD", "RELATIVE_PATH", "NUMBER",
-           "INTEGER", "STRING", "BOOLEAN", "OBJECT", "ARRAY", "HEX64", "nullable", "array",
-           "obj", "mapping", "sidecar", "problem"]
+__all__ = ["SIDECAR", "CONFIG", "PARAMETERS_RECORD", "RUN_RECORD", "CACHE_RECORD",
+           "RELATIVE_PATH", "NUMBER", "INTEGER", "STRING", "BOOLEAN", "OBJECT", "ARRAY", "HEX64",
+           "nullable", "array", "obj", "mapping", "sidecar", "problem"]

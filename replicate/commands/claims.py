@@ -31,6 +31,7 @@ import numpy as np
 
 from .. import drawing, ledger, output
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig
+from ..schemas import INTEGER, mapping, obj
 
 COLORS = {"reproduced": "#4daf4a", "partly": "#ffcc33", "contradicted": "#e41a1c",
           "not_testable": "#bbbbbb"}
@@ -167,6 +168,7 @@ SPEC = FigureSpec(
                     "refusing them; missing ones are always computed.", recorded=False)),
     report=report,
     check=check,
+    record={"counts": mapping(mapping(INTEGER)), "findings": obj(rows=INTEGER)},
 )
 
 __all__ = ["SPEC", "compute", "plot", "write_readme"]

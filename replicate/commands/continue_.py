@@ -23,6 +23,7 @@ from ..pipeline import (
     physics_params,
 )
 from ..rows import curve_summary, curve_table
+from ..schemas import BOOLEAN, INTEGER, NUMBER, STRING, array, nullable, obj
 
 
 def trace_range(cfg: RunConfig) -> tuple[float, float]:
@@ -117,4 +118,9 @@ SPEC = FigureSpec(
     report=report,
     json_result="result",
     check=trace_range,
+    record={"result": obj(
+        param=STRING, complete=BOOLEAN, n_points=INTEGER, n_solves=INTEGER,
+        maxwell=nullable(NUMBER),
+        transition=nullable(obj(value=NUMBER, kind=STRING)),
+        folds=array(obj(value=NUMBER, length_nm=nullable(NUMBER))))},
 )

@@ -43,6 +43,7 @@ from ..autocheck import (
 from ..model import Params
 from ..parameters import parameter, value_range
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
+from ..schemas import BOOLEAN, NUMBER, STRING, array, obj
 
 #: The agreement the issue asks for: every fold within this relative difference.
 RTOL = 1e-5
@@ -194,4 +195,6 @@ SPEC = FigureSpec(
     json_result="result",
     failure=failure,
     check=check,
+    record={"result": obj(agree=BOOLEAN, rtol=NUMBER, table=STRING,
+                          cases=array(obj(case=STRING, agrees=BOOLEAN)))},
 )

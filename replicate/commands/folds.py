@@ -33,6 +33,7 @@ from ..pipeline import (
     physics_options,
     physics_params,
 )
+from ..schemas import BOOLEAN, INTEGER, NUMBER, OBJECT, STRING, array, obj
 
 
 def ranges(cfg: RunConfig) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -188,4 +189,8 @@ SPEC = FigureSpec(
     report=report,
     json_result="result",
     check=ranges,
+    record={"result": obj(p1=STRING, p2=STRING, model=STRING, found=BOOLEAN,
+                          n_solves=INTEGER, message=STRING, folds=array(STRING),
+                          cusps=array(OBJECT), p1_range=array(NUMBER, 2),
+                          p2_range=array(NUMBER, 2), n_points=INTEGER)},
 )

@@ -42,6 +42,7 @@ from ..pulling import (
     landscape,
     trace_pulled,
 )
+from ..schemas import NUMBER, OBJECT, array, mapping, obj
 from ..solver import SolveError, SolverSettings
 
 COAT = 37700.0  # nm^2
@@ -356,4 +357,6 @@ SPEC = FigureSpec(
              "of the window of a fold the integral is the accurate one (G0 differences carry "
              "~1e-5 pN nm noise). The bare plateau equals 2 pi sqrt(2 kappa lambda_tube) to "
              "~1e-6 at the stated l (variational).",
+    record={"conditions": obj(kappa_pN_nm=array(NUMBER, 2), r0_nm=NUMBER),
+            "windows": mapping(OBJECT)},
 )

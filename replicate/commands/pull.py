@@ -14,6 +14,7 @@ from __future__ import annotations
 from .. import drawing
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
 from ..pulling import check_tip_heights, pull
+from ..schemas import INTEGER, NUMBER, PARAMETERS_RECORD, STRING, array, nullable, obj
 from ..solver import EDGES
 
 #: Default largest tip height (nm): well past the dome at the default parameters (l ~ 110 nm).
@@ -107,4 +108,11 @@ SPEC = FigureSpec(
     report=report,
     json_result="result",
     check=check,
+    record={"parameters": PARAMETERS_RECORD, "edge": STRING,
+            "result": obj({"warning": nullable(STRING)},
+                          plateau_pN=NUMBER, plateau_tube_pN=NUMBER,
+                          peak_force_pN=nullable(NUMBER), peak_length_nm=nullable(NUMBER),
+                          max_force_pN=NUMBER, force_at_l_max_pN=NUMBER, l_max_nm=NUMBER,
+                          n_points=INTEGER,
+                          free_states=array(obj(kind=STRING, length_nm=NUMBER)))},
 )

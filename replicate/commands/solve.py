@@ -19,6 +19,7 @@ from ..pipeline import (
     physics_options,
     physics_params,
 )
+from ..schemas import INTEGER, NUMBER, PARAMETERS_RECORD, nullable, obj
 from ..solver import Solution
 
 
@@ -88,4 +89,7 @@ SPEC = FigureSpec(
     report=report,
     json_result="result",
     check=check_physics,
+    record={"parameters": PARAMETERS_RECORD,
+            "result": obj(length_nm=NUMBER, radius_nm=nullable(NUMBER), energy_pN_nm=NUMBER,
+                          energy_over_kappa=NUMBER, n_nodes=INTEGER)},
 )

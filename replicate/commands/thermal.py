@@ -25,6 +25,7 @@ from ..continuation import CurveAnalysis
 from ..continuation.analysis import dense
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 from ..pulling import zeros_of
+from ..schemas import NUMBER, OBJECT, STRING, array, obj
 from ..thermal import (
     BODY_TEMPERATURE_K,
     LANDSCAPE_MODELS,
@@ -368,4 +369,9 @@ SPEC = FigureSpec(
                     bounds=(50.0, 400.0)),),
     sparse=SPARSE,
     report=report,
+    record={"verdict": OBJECT,
+            "conditions": obj(kappa_pN_nm=array(NUMBER, 2), temperature_K=NUMBER,
+                              coat_area_nm2=NUMBER, d0_per_nm=NUMBER, model=STRING,
+                              edge=STRING),
+            "maxwell_free_states": obj(saddle=obj(length_nm=NUMBER))},
 )

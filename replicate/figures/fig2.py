@@ -18,6 +18,7 @@ from ..membrane import equilibrium
 from ..model import Params, coat_profiles
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import domain_radius_nm
+from ..schemas import NUMBER, obj
 
 BASE = dict(kappa=42.0, lambda0=0.01, d0=0.015, coat_area=37700.0)
 
@@ -135,4 +136,6 @@ SPEC = FigureSpec(
     accuracy="C0, D0 are evaluated exactly from the coat profiles; the arclength s of the "
              "solved shape (trapezoidal ds = da/r on the solver mesh) agrees between tol 1e-3 "
              "and 1e-5 to 0.04 nm at the coat edge.",
+    record={"solved_coat_edge_arclength_nm": NUMBER,
+            "parameters": obj(kappa=NUMBER, lambda0=NUMBER)},
 )

@@ -18,6 +18,7 @@ from ..model import Params
 from ..parameters import NAMES, columns, parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import domain_radius_nm, meridian, summary_row
+from ..schemas import NUMBER
 from ..series import dense_grid, states_at
 
 #: Panels (a-c) vary D0 at coat 37,700 nm^2; panels (d-f) vary the coat area at D0 0.015.
@@ -117,4 +118,5 @@ def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
         return plot_shape_grid(data, param)
 
     return FigureSpec(name=name, alias=alias, summary=summary, compute=compute, plot=plot,
-                      accuracy=accuracy, title=title)
+                      accuracy=accuracy, title=title,
+                      record={"domain_radius_nm": NUMBER})
