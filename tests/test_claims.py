@@ -237,9 +237,14 @@ def test_a_thermal_record_becomes_findings(tmp_path):
     verdict = {f"kappa{k}_{key}": v for k in (168, 42) for key, v in (
         ("width_10_90_pN_per_nm", 0.00123), ("width_10_90_over_window", 0.46),
         ("window_width_pN_per_nm", 0.0048))}
-    (tmp_path / "data").mkdir()
-    (tmp_path / "data" / "thermal.json").write_text(json.dumps({"outputs": {},
-                                                                "verdict": verdict}))
+    # a set of the shape replicate thermal writes (a sidecar of another shape is refused)
+    conditions = {"kappa_pN_nm": [168.0, 42.0], "temperature_K": 310.0, "coat_area_nm2": 37700.0,
+                  "d0_per_nm": 0.015, "model": "variational", "edge": "natural"}
+    thermal = output.OutputSet(tmp_path, "thermal")
+    thermal.table(pd.DataFrame({"x_nm": [1.0]}))
+    thermal.commit({"config": {"model": "variational", "quick": False, "solver": {"tol": 1e-4}},
+                    "verdict": verdict, "conditions": conditions,
+                    "maxwell_free_states": {"saddle": {"length_nm": 150.0}}})
     fn = next(fn for fid, _, fn in ledger.FINDINGS if fid == "thermal-width")
     (row,) = fn(ledger.Sources(RunConfig(out=tmp_path)))
     assert "0.00123 pN/nm" in row.value and "0.46 x" in row.value
