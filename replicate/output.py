@@ -638,11 +638,11 @@ def replaceable(path: Path) -> None:
     except OSError as exc:
         raise OutputError(f"cannot check {path} ({exc.strerror or exc})") from None
     if not stat.S_ISREG(mode):
-        raise OutputError(f"{path} is {_kind(mode)}, not a file replicate wrote; remove it or "
+        raise OutputError(f"{path} is {kind_of(mode)}, not a file replicate wrote; remove it or "
                           "choose another --out (the previous outputs are kept)")
 
 
-def _kind(mode: int) -> str:
+def kind_of(mode: int) -> str:
     """What a file of mode ``mode`` is, for a message."""
     for test, what in ((stat.S_ISLNK, "a symbolic link"), (stat.S_ISDIR, "a folder"),
                        (stat.S_ISFIFO, "a named pipe"), (stat.S_ISCHR, "a device"),
@@ -725,7 +725,7 @@ def read_regular(path: Path, limit: int, follow: bool = False) -> bytes:
     try:
         mode = os.fstat(fd).st_mode
         if not stat.S_ISREG(mode):
-            raise InvalidOutput(f"{path} is {_kind(mode)}, not a file replicate wrote")
+            raise InvalidOutput(f"{path} is {kind_of(mode)}, not a file replicate wrote")
         chunks, size = [], 0
         while size <= limit:
             chunk = os.read(fd, min(1 << 20, limit + 1 - size))

@@ -145,7 +145,7 @@ def cached_result(cache_dir: Path, task: Task, validate: Validator | None = None
         if _foreign(path):
             raise CacheError(f"--cache: {exc}; remove it (the cache holds only files it "
                              "wrote)") from None
-        return None, "larger than any cache record"
+        return None, "larger than any cache record"  # a file of ours gone wrong: redone
     try:
         record = json.loads(raw, parse_constant=_no_constants)
     except ValueError as exc:  # binary, truncated, NaN
@@ -162,12 +162,14 @@ def cached_result(cache_dir: Path, task: Task, validate: Validator | None = None
     return (None, why) if why else (result, "")
 
 
-def _foreign(path: Path) -> bool:
-    """Whether ``path`` is something other than a regular file (never ours to replace)."""
+def _foreign(path: Path) -> str:
+    """What ``path`` is if it is something other than a regular file (never ours to read or
+    replace: "a symbolic link", "a folder", ...), else ""."""
     try:
-        return not stat.S_ISREG(os.lstat(path).st_mode)
+        mode = os.lstat(path).st_mode
     except OSError:
-        return False
+        return ""
+    return "" if stat.S_ISREG(mode) else output.kind_of(mode)
 
 
 def check_cache(cache_dir: Path) -> Path:
@@ -182,9 +184,10 @@ def check_cache(cache_dir: Path) -> Path:
     except OSError as exc:
         raise CacheError(f"--cache {cache_dir}: {exc.strerror or exc}") from None
     for entry in entries:
-        if _foreign(entry):
-            raise CacheError(f"--cache: {entry} is not a file the cache wrote (a link or a "
-                             "folder); remove it")
+        kind = _foreign(entry)
+        if kind:
+            raise CacheError(f"--cache: {entry} is {kind}, not a file the cache wrote; "
+                             "remove it")
     return folder
 
 
