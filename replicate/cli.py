@@ -1,9 +1,12 @@
 """Command-line interface: thin wrappers that parse, call the library and report.
 
 Every command that writes outputs is a :class:`~replicate.pipeline.FigureSpec` turned into a
-click command here. Errors are one line on stderr: bad input or an unusable output folder exits
-with status 2, a failed solve or an incomplete computation with status 1; Ctrl-C exits with 130
-and SIGTERM with 143 after the same clean-up (workers stopped, nothing half-written). A
+click command here. Errors are one line on stderr, and an exit status means one thing: 0 done
+(or agreed), 2 bad input (an option, a file read back that is not what the project wrote, an
+unusable output or cache folder: always before any work where it can be known then), 1 a result
+that fails (a solve that does not converge, an incomplete computation, a cross-check that
+disagrees, no cusp in the range; a failing result's outputs are written first); Ctrl-C exits
+with 130 and SIGTERM with 143 after the same clean-up (workers stopped, nothing half-written). A
 computation that succeeded with a caveat (e.g. a partial trace kept by ``--allow-partial``)
 says so on stderr, one ``Warning:`` line each.
 """

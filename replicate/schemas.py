@@ -71,7 +71,8 @@ CONFIG: dict[str, Any] = obj(model=STRING, quick=BOOLEAN, solver=obj(tol=NUMBER)
 
 #: The run record ``data/<name>.run.json`` (:mod:`replicate.output`).
 RUN_RECORD: dict[str, Any] = obj(
-    {"measured": OBJECT, "columns": mapping(mapping(ARRAY))},
+    {"measured": {"type": "object", "propertyNames": {"pattern": "^/"}},  # JSON pointers
+     "columns": mapping(mapping(ARRAY))},
     schema={"const": RUN_SCHEMA_ID}, name=STRING, sidecar_sha256=HEX64)
 
 #: A cache entry of :mod:`replicate.parallel` (its result's shape is the caller's check).

@@ -47,6 +47,8 @@ def compare_cmd(a: Path, b: Path, rtol: float | None, accuracy: Path | None, par
     from .. import output
     from ..compare import compare_paths
 
+    if not no_plots:
+        output.prepare(out)  # an unusable --out is one line before the comparison
     result = compare_paths(a, b, rtol, partial, accuracy)
     written = [] if no_plots else overlays(result, out)
     if as_json:
