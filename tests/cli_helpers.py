@@ -1,11 +1,14 @@
 """What the tests of the command line share: the `replicate` command in this process
-(:func:`run_cli`) or as a subprocess with a fault-injecting prelude (:func:`cli_script`), and the
-checks of one error line and of an output folder's files."""
+(:func:`run_cli`) or as a subprocess with a fault-injecting prelude (:func:`cli_script`), the
+checks of one error line and of an output folder's files, and waiting for a subprocess to
+reach a point (:func:`wait_for`)."""
 
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
+import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -49,3 +52,13 @@ def snapshot(out: Path) -> dict[str, bytes]:
 
 def hidden_leftovers(out: Path) -> list[Path]:
     return [p for sub in ("data", "figures") for p in (out / sub).glob(".*")]
+
+
+def wait_for(marker: Path, proc: subprocess.Popen, timeout: float = 60.0) -> None:
+    """Wait until ``proc`` has made the file ``marker`` (a point its injected prelude reaches);
+    fails if it ends first or takes longer than ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while not marker.exists():
+        assert proc.poll() is None and time.monotonic() < deadline, \
+            proc.stderr.read() if proc.stderr else proc.returncode
+        time.sleep(0.05)

@@ -1,4 +1,5 @@
 import json
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -73,3 +74,26 @@ def pytest_collection_modifyitems(items) -> None:
     for item in items:
         if "quick_all" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.xdist_group("quick_all"))
+
+
+# ---------------------------------------------------------------- a solved set to copy
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory) -> Path:
+    """A `replicate solve --tol 1e-3` output set (kappa 42), computed once per module; copy
+    it (:func:`previous`)."""
+    from cli_helpers import QUICK, run_cli
+
+    out = tmp_path_factory.mktemp("solved")
+    assert run_cli(["solve", *QUICK, "--out", str(out)]).code == 0
+    return out
+
+
+@pytest.fixture
+def previous(solved, tmp_path) -> Path:
+    """A fresh copy of the solved set (its sidecar's recorded paths are relative: load() reads
+    a set where it is)."""
+    out = tmp_path / "out"
+    shutil.copytree(solved, out)
+    return out

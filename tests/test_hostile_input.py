@@ -18,7 +18,14 @@ import time
 from pathlib import Path
 
 import pytest
-from cli_helpers import ENV, QUICK, cli_script, one_error_line, run_cli, snapshot
+from cli_helpers import (
+    ENV,
+    QUICK,
+    cli_script,
+    one_error_line,
+    run_cli,
+    snapshot,
+)
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -27,20 +34,6 @@ from replicate.commands.solve import SPEC as solve_spec
 from replicate.model import RANGES
 from replicate.registry import specs
 from replicate.solver import SolverSettings
-
-
-@pytest.fixture(scope="module")
-def solved(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("solved")
-    assert run_cli(["solve", *QUICK, "--out", str(out)]).code == 0
-    return out
-
-
-@pytest.fixture
-def previous(solved, tmp_path) -> Path:
-    out = tmp_path / "out"
-    shutil.copytree(solved, out)
-    return out
 
 
 def _sidecar(out: Path) -> Path:

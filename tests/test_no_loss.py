@@ -7,35 +7,24 @@ check is refused by its readers, a command's side effects are part of its commit
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pandas as pd
 import pytest
-from cli_helpers import ENV, QUICK, cli_script, one_error_line, run_cli
+from cli_helpers import (
+    ENV,
+    QUICK,
+    cli_script,
+    one_error_line,
+    run_cli,
+    wait_for,
+)
 
 from replicate import output
 from replicate.pipeline import RunConfig
 from replicate.solver import SolverSettings
-
-
-@pytest.fixture(scope="module")
-def solved(tmp_path_factory) -> Path:
-    """A `replicate solve --tol 1e-3` output set, computed once; copy it."""
-    out = tmp_path_factory.mktemp("solved")
-    assert run_cli(["solve", *QUICK, "--out", str(out)]).code == 0
-    return out
-
-
-@pytest.fixture
-def previous(solved, tmp_path) -> Path:
-    out = tmp_path / "out"
-    shutil.copytree(solved, out)
-    return out
-
 
 # ---------------------------------------------------------------- 1. links and removal
 
@@ -87,10 +76,7 @@ def test_a_killed_runs_temporary_file_is_removed_by_the_next_run(previous):
     proc = subprocess.Popen([*cli_script(inject), "solve", *QUICK, "--out", str(previous)],
                             env=ENV, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60
-        while not marker.exists():
-            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
-            time.sleep(0.05)
+        wait_for(marker, proc, 60)
     finally:
         proc.kill()
         proc.wait()

@@ -7,10 +7,8 @@ from __future__ import annotations
 
 import errno
 import os
-import shutil
 import subprocess
 import time
-from pathlib import Path
 
 import pytest
 from cli_helpers import (
@@ -21,28 +19,11 @@ from cli_helpers import (
     one_error_line,
     run_cli,
     snapshot,
+    wait_for,
 )
 
 from replicate import output
 from replicate.registry import specs
-
-
-@pytest.fixture(scope="module")
-def solved(tmp_path_factory) -> Path:
-    """A `replicate solve --tol 1e-3` output set (kappa 42), computed once; copy it."""
-    out = tmp_path_factory.mktemp("solved")
-    assert run_cli(["solve", *QUICK, "--out", str(out)]).code == 0
-    return out
-
-
-@pytest.fixture
-def previous(solved, tmp_path) -> Path:
-    """A fresh copy of the solved set (its sidecar's recorded paths point elsewhere: load()
-    reads a set where it is)."""
-    out = tmp_path / "out"
-    shutil.copytree(solved, out)
-    return out
-
 
 # ---------------------------------------------------------------- 1. one consistent set
 
@@ -71,10 +52,7 @@ def test_a_second_run_into_the_same_out_fails_at_once_with_one_line(tmp_path):
     first = subprocess.Popen([*cli_script(slow), "solve", *QUICK, "--out", str(out)], env=ENV,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 30
-        while not marker.exists():
-            assert first.poll() is None and time.monotonic() < deadline, first.stderr.read()
-            time.sleep(0.05)
+        wait_for(marker, first, 30)
         t0 = time.perf_counter()
         second = subprocess.run([*cli_script(), "solve", *QUICK, "--kappa", "42.5", "--out",
                                  str(out)], env=ENV, capture_output=True, text=True, timeout=60)
@@ -150,10 +128,7 @@ def test_sigkill_while_saving_the_png_leaves_no_empty_png(previous):
     proc = subprocess.Popen([*cli_script(inject), "solve", *QUICK, "--kappa", "42.5", "--out",
                              str(previous)], env=ENV, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60
-        while not marker.exists():
-            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
-            time.sleep(0.05)
+        wait_for(marker, proc, 60)
     finally:
         proc.kill()
         proc.wait()
