@@ -7,11 +7,8 @@ from __future__ import annotations
 
 import errno
 import os
-import pathlib
-import shutil
 import subprocess
 import time
-from pathlib import Path
 
 import pytest
 from cli_helpers import (
@@ -22,28 +19,11 @@ from cli_helpers import (
     one_error_line,
     run_cli,
     snapshot,
+    wait_for,
 )
 
 from replicate import output
 from replicate.registry import specs
-
-
-@pytest.fixture(scope="module")
-def solved(tmp_path_factory) -> Path:
-    """A `replicate solve --tol 1e-3` output set (kappa 42), computed once; copy it."""
-    out = tmp_path_factory.mktemp("solved")
-    assert run_cli(["solve", *QUICK, "--out", str(out)]).code == 0
-    return out
-
-
-@pytest.fixture
-def previous(solved, tmp_path) -> Path:
-    """A fresh copy of the solved set (its sidecar's recorded paths point elsewhere: load()
-    reads a set where it is)."""
-    out = tmp_path / "out"
-    shutil.copytree(solved, out)
-    return out
-
 
 # ---------------------------------------------------------------- 1. one consistent set
 
@@ -72,10 +52,7 @@ def test_a_second_run_into_the_same_out_fails_at_once_with_one_line(tmp_path):
     first = subprocess.Popen([*cli_script(slow), "solve", *QUICK, "--out", str(out)], env=ENV,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 30
-        while not marker.exists():
-            assert first.poll() is None and time.monotonic() < deadline, first.stderr.read()
-            time.sleep(0.05)
+        wait_for(marker, first, 30)
         t0 = time.perf_counter()
         second = subprocess.run([*cli_script(), "solve", *QUICK, "--kappa", "42.5", "--out",
                                  str(out)], env=ENV, capture_output=True, text=True, timeout=60)
@@ -110,14 +87,14 @@ def test_sigint_just_after_the_csv_is_replaced_leaves_one_whole_set(previous):
 
 def test_a_png_that_cannot_be_written_keeps_the_previous_set(previous, monkeypatch):
     before = snapshot(previous)
-    real = pathlib.Path.write_bytes
+    real = output.write_new  # every file the project makes is written by this one function
 
-    def full_disk(self, data):
-        if self.name.startswith(".solve.png."):
+    def full_disk(path, data):
+        if path.name.startswith(".solve.png."):
             raise OSError(errno.ENOSPC, "No space left on device")
-        return real(self, data)
+        return real(path, data)
 
-    monkeypatch.setattr(pathlib.Path, "write_bytes", full_disk)
+    monkeypatch.setattr(output, "write_new", full_disk)
     res = run_cli(["solve", *QUICK, "--kappa", "42.5", "--out", str(previous)])
     one_error_line(res, 2, "cannot write", "solve.png", "No space left")
     assert snapshot(previous) == before and not hidden_leftovers(previous)
@@ -143,18 +120,15 @@ def test_sigkill_while_saving_the_png_leaves_no_empty_png(previous):
     marker = previous.parent / "saving"
     png = previous / "figures" / "solve.png"
     old_png = png.read_bytes()
-    inject = ("import pathlib, time\n_write = pathlib.Path.write_bytes\n"
-              "def slow(self, data):\n    if self.name.startswith('.solve.png.'):\n"
-              "        _write(self, data[:len(data) // 2])\n"
+    inject = ("import time\nfrom replicate import output\n_write = output.write_new\n"
+              "def slow(path, data):\n    if path.name.startswith('.solve.png.'):\n"
+              "        _write(path, data[:len(data) // 2])\n"
               f"        open({str(marker)!r}, 'w').close()\n        time.sleep(60)\n"
-              "    return _write(self, data)\npathlib.Path.write_bytes = slow\n")
+              "    return _write(path, data)\noutput.write_new = slow\n")
     proc = subprocess.Popen([*cli_script(inject), "solve", *QUICK, "--kappa", "42.5", "--out",
                              str(previous)], env=ENV, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 60
-        while not marker.exists():
-            assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read()
-            time.sleep(0.05)
+        wait_for(marker, proc, 60)
     finally:
         proc.kill()
         proc.wait()

@@ -23,12 +23,19 @@ from ..pipeline import (
     physics_params,
 )
 from ..rows import curve_summary, curve_table
+from ..schemas import BOOLEAN, INTEGER, NUMBER, STRING, array, nullable, obj
+
+
+def trace_range(cfg: RunConfig) -> tuple[float, float]:
+    """The range of the traced parameter (--from, --to; default the paper's), checked at the
+    other parameters (ParameterError): the spec's check, before any work, and compute's."""
+    return value_range(cfg.options["param"], cfg.options.get("lo"), cfg.options.get("hi"),
+                       physics_params(cfg), ("--from", "--to"))
 
 
 def compute(cfg: RunConfig) -> FigureData:
     param, base = cfg.options["param"], physics_params(cfg)
-    lo, hi = value_range(param, cfg.options.get("lo"), cfg.options.get("hi"), base,
-                         ("--from", "--to"))
+    lo, hi = trace_range(cfg)
     an = membrane.curve(base, param, lo, hi, cfg.settings, stability=cfg.options["stability"])
     summary = curve_summary(an)
     stopped = None if an.branch.complete else an.branch.points[-1].value
@@ -110,4 +117,10 @@ SPEC = FigureSpec(
     sparse=("second_variation_min",),
     report=report,
     json_result="result",
+    check=trace_range,
+    record={"result": obj(
+        param=STRING, complete=BOOLEAN, n_points=INTEGER, n_solves=INTEGER,
+        maxwell=nullable(NUMBER),
+        transition=nullable(obj(value=NUMBER, kind=STRING)),
+        folds=array(obj(value=NUMBER, length_nm=nullable(NUMBER))))},
 )

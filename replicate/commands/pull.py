@@ -13,7 +13,8 @@ from __future__ import annotations
 
 from .. import drawing
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
-from ..pulling import pull
+from ..pulling import check_tip_heights, pull
+from ..schemas import INTEGER, NUMBER, PARAMETERS_RECORD, STRING, array, nullable, obj
 from ..solver import EDGES
 
 #: Default largest tip height (nm): well past the dome at the default parameters (l ~ 110 nm).
@@ -28,6 +29,11 @@ def compute(cfg: RunConfig) -> FigureData:
     meta = {"parameters": params.as_dict(), "solver": cfg.settings.as_dict(), "edge": o["edge"],
             "result": r.summary()}
     return FigureData(r.table(), meta)
+
+
+def check(cfg: RunConfig) -> None:
+    """The parameters and the tip heights within the patch's reach, before any work."""
+    check_tip_heights(physics_params(cfg), cfg.options["l_max"], cfg.options.get("l_min"))
 
 
 def plot(data: FigureData):
@@ -90,7 +96,8 @@ SPEC = FigureSpec(
     options=(
         *physics_options(),
         Option("l_max", "float", L_MAX_NM, "Largest tip height l (nm); must exceed the free "
-               "state's.", bounds=(0.0, None)),
+               "state's, and stay within the patch's reach (the length of a tube at lambda0 "
+               "holding the whole patch: 3,473 nm at the defaults).", bounds=(0.0, None)),
         Option("l_min", "float", None, "Also trace down to this tip height (nm, below the free "
                "state's) [default: start at the free state]."),
         Option("edge", "choice", "natural", "Edge condition: 'natural' (radial traction = "
@@ -100,4 +107,12 @@ SPEC = FigureSpec(
     in_all=False,
     report=report,
     json_result="result",
+    check=check,
+    record={"parameters": PARAMETERS_RECORD, "edge": STRING,
+            "result": obj({"warning": nullable(STRING)},
+                          plateau_pN=NUMBER, plateau_tube_pN=NUMBER,
+                          peak_force_pN=nullable(NUMBER), peak_length_nm=nullable(NUMBER),
+                          max_force_pN=NUMBER, force_at_l_max_pN=NUMBER, l_max_nm=NUMBER,
+                          n_points=INTEGER,
+                          free_states=array(obj(kind=STRING, length_nm=NUMBER)))},
 )

@@ -11,7 +11,15 @@ import pandas as pd
 from .. import drawing, output
 from ..membrane import equilibrium
 from ..model import coat_profiles, curvatures
-from ..pipeline import FigureData, FigureSpec, RunConfig, physics_options, physics_params
+from ..pipeline import (
+    FigureData,
+    FigureSpec,
+    RunConfig,
+    check_physics,
+    physics_options,
+    physics_params,
+)
+from ..schemas import INTEGER, NUMBER, PARAMETERS_RECORD, nullable, obj
 from ..solver import Solution
 
 
@@ -80,4 +88,8 @@ SPEC = FigureSpec(
     in_all=False,
     report=report,
     json_result="result",
+    check=check_physics,
+    record={"parameters": PARAMETERS_RECORD,
+            "result": obj(length_nm=NUMBER, radius_nm=nullable(NUMBER), energy_pN_nm=NUMBER,
+                          energy_over_kappa=NUMBER, n_nodes=INTEGER)},
 )
