@@ -4,6 +4,11 @@ Each :class:`Parameter` knows its CSV column unit, display unit, plain and TeX s
 paper's range and axis scale, on which side of its range the shape is a dome, and which
 unknown of the dimensionless BVP stands for it together with the maps to and from that unknown.
 Every figure, the CLI help and the CSV columns read it from here.
+
+:data:`QUANTITIES` registers the other quantities the figures draw (tube length, energy, force,
+the numerical parameters of the stress map, ...) the same way: their CSV column, words, TeX
+symbol and unit. Every axis label and legend of a figure is made from these two registries
+(:func:`label`, :meth:`Parameter.tex_legend`, :mod:`replicate.drawing.labels`).
 """
 
 from __future__ import annotations
@@ -59,15 +64,25 @@ class Parameter:
 
     @property
     def label(self) -> str:
-        """Axis label with its unit, e.g. ``$\\lambda_0$ (pN/nm)``."""
-        return f"{self.tex} ({self.unit})"
+        """Axis label with its unit in mathtext, e.g. ``$\\lambda_0$ (pN/nm)``."""
+        return f"{self.tex} ({tex_unit(self.unit)})"
 
     def legend(self, value: float) -> str:
-        """Legend text ``symbol = value unit``."""
+        """Plain legend text ``symbol = value unit`` (series names in the CSVs, messages)."""
         return f"{self.symbol} = {self.legend_format.format(value)} {self.unit}"
+
+    def tex_legend(self, value: float) -> str:
+        """The same in mathtext for a figure, e.g. ``$\\kappa$ = 42 pN nm``."""
+        return f"{self.tex} = {self.legend_format.format(value)} {tex_unit(self.unit)}"
 
     def value(self, params: Params) -> float:
         return float(getattr(params, self.name))
+
+
+def tex_unit(unit: str) -> str:
+    """A unit as mathtext for a figure: ``nm^2`` -> ``nm$^2$``, ``kBT`` -> ``$k_BT$``, others
+    as they are (``pN/nm``, ``pN nm``, ``1/nm``)."""
+    return unit.replace("^2", "$^2$").replace("kBT", "$k_BT$")
 
 
 def _tension_from(p: Params, lam: float) -> Params:
@@ -93,7 +108,7 @@ PARAMETERS: dict[str, Parameter] = {
         (0.01, 0.02), False, -1, "c",
         lambda p: p.r0 * p.d0, lambda p, c: p.with_(d0=c / p.r0)),
     "coat_area": Parameter(
-        "coat_area", "nm2", "nm^2", "coat", "coat area",
+        "coat_area", "nm2", "nm^2", "coat", r"$a_\mathrm{coat}$",
         "Area of the protein coat (nm^2).", (25000.0, 62832.0), False, -1, "a_coat",
         lambda p: p.coat_area / p.area_scale,
         lambda p, a: p.with_(coat_area=a * p.area_scale), "{:,.0f}"),
@@ -101,6 +116,66 @@ PARAMETERS: dict[str, Parameter] = {
 
 #: Names of the registered parameters, in a fixed order (CSV columns follow it).
 NAMES: tuple[str, ...] = tuple(PARAMETERS)
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A quantity a figure draws that is not a registered parameter.
+
+    Attributes:
+        key: its CSV column (``length_nm``) or, for a field of :class:`~replicate.model.Params`
+            that is no column, the field name (``pole_offset``).
+        words: what it is, in words ('' where the symbol says it: ``$E/\\kappa$``).
+        tex: TeX symbol (``$l$``).
+        unit: unit as displayed ('' for a pure number).
+    """
+
+    key: str
+    words: str
+    tex: str
+    unit: str = ""
+
+    @property
+    def label(self) -> str:
+        """Axis label: words, symbol and unit in mathtext, e.g. ``tube length $l$ (nm)``."""
+        unit = f" ({tex_unit(self.unit)})" if self.unit else ""
+        return " ".join(w for w in (self.words, self.tex) if w) + unit
+
+
+QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
+    Quantity("length_nm", "tube length", "$l$", "nm"),
+    Quantity("radius_nm", "tube radius", "$R$", "nm"),
+    Quantity("energy_pN_nm", "bending energy", "$E$", "pN nm"),
+    Quantity("energy_over_kappa", "", r"$E/\kappa$"),
+    Quantity("grand_potential_pN_nm", "grand potential", "$G$", "pN nm"),
+    Quantity("force_pN", "pole force", "$f$", "pN"),
+    Quantity("landscape_kBT", "", r"$G_0(l) - G_0(\mathrm{dome})$", "kBT"),
+    Quantity("barrier_kBT", "barrier", r"$\Delta G_0$", "kBT"),
+    Quantity("r_nm", "", "$r$", "nm"),
+    Quantity("z_nm", "", "$z$", "nm"),
+    Quantity("arclength_nm", "arclength", "$s$", "nm"),
+    Quantity("lambda_tilde", "", r"$\tilde\lambda_0 = \lambda_0 R_0^2/\kappa$"),
+    Quantity("lambda_eff_pN_per_nm", "", r"$\lambda_\mathrm{eff} = \lambda + 2\kappa D_0^2$",
+             "pN/nm"),
+    Quantity("lambda0_over_kappa_d0sq", "", r"$\lambda_0/(\kappa D_0^2)$"),
+    Quantity("sqrt_coat_area_times_d0", "", r"$\sqrt{a_\mathrm{coat}}\,D_0$"),
+    Quantity("density_per_nm", "", "$p(l)$", "1/nm"),
+    Quantity("tube_probability", "tube-side probability", r"$P(l > l_\mathrm{saddle})$"),
+    Quantity("pole_offset", "pole radius", "$r_\mathrm{pole}/R_0$"),
+    Quantity("domain_area", "domain area", "$A$", "nm^2"),
+    Quantity("sharpness", "coat-edge sharpness", "$g$"),
+    Quantity("nodes", "final mesh", "", "nodes"),
+)}
+
+
+def label(key: str) -> str:
+    """The axis label of a registered parameter (by name or CSV column) or quantity (by
+    :attr:`Quantity.key`), in mathtext with its unit; KeyError for anything else."""
+    by_column = {q.column: q for q in PARAMETERS.values()}
+    q = PARAMETERS.get(key) or by_column.get(key) or QUANTITIES.get(key)
+    if q is None:
+        raise KeyError(f"no label registered for {key!r}")
+    return q.label
 
 
 def parameter(name: str) -> Parameter:

@@ -84,6 +84,26 @@ def test_lambda0_d0_plane_regression(tmp_path, dataframe_regression):
                                default_tolerance=tolerance)
 
 
+def _grid_points(values, lengths, radius=40.0):
+    return [{"value": v, "length_nm": ell, "radius_nm": radius, "converged": True}
+            for v, ell in zip(values, lengths, strict=True)]
+
+
+def test_a_steepest_change_counts_only_where_it_is_pronounced():
+    """On a line without folds the steepest change between grid points is its transition only
+    where l rises at least STEEP_FACTOR times the line's median slope: a dome growing gently
+    past the tube criterion (l >= 4 R; Fig 8 (g) at D0 0.0135, l 119-191 nm over a decade of
+    lambda0) has none, a crossover (D0 0.0143) has one, in its steep interval."""
+    x = list(np.geomspace(0.001, 0.01, 10))
+    ln = phase_grid.Line("lambda0_d0", 0, plane("lambda0_d0").base, "lambda0", tuple(x), QUICK)
+    gentle = _grid_points(x, [191, 183, 175, 168, 160, 152, 144, 135, 127, 119])
+    assert {branch(p["length_nm"], 40.0) for p in gentle} == {"dome", "tube"}
+    assert fig8.steepest_between_grid_points(ln, gentle) is None
+    steep = _grid_points(x, [262, 256, 250, 241, 230, 213, 172, 152, 139, 129])
+    found = fig8.steepest_between_grid_points(ln, steep)
+    assert x[5] < found["value"] < x[6] and found["length_nm"] == pytest.approx(192.5)
+
+
 def test_inside_the_bistable_window_the_sweep_keeps_the_branch_it_came_on():
     """A grid line with points inside its bistable window: coming from high tension the state
     there is the dome; coming from low tension (the reverse line), the tube."""

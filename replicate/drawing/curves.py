@@ -10,10 +10,11 @@ from collections.abc import Collection, Sequence
 import numpy as np
 import pandas as pd
 
-from ..parameters import parameter
+from ..parameters import label, parameter
+from .labels import tex
 from .legends import place_legends
 from .shapes import shapes_panel
-from .style import figure, ticks
+from .style import figure, panel_title, paper_ticks, ticks
 
 #: The symbols of a traced curve: key -> (legend label, line style). Stability is the fold
 #: rule's (:attr:`CurveAnalysis.stable`): the dome end stable, each fold flips it.
@@ -85,15 +86,16 @@ def draw_series(ax, table: pd.DataFrame, x: str, y: str, color, series_label: st
     return drawn
 
 
-def curve_panel(ax, table: pd.DataFrame, panel: str, y: str, ylabel: str, log_x: bool = False,
-                xscale: float = 1.0, xlabel: str | None = None, markers: dict | None = None,
-                x: str | None = None, legend_loc: str | None = "upper left",
-                styles: bool = True) -> set[str]:
-    """All series of one l(param) or E(param) panel, with a legend of series and (``styles``)
-    the curve symbols that occur (no legend with ``legend_loc=None``; :func:`place_legends`
-    moves it off the data); ``x``: the column on the x axis (default: the swept parameter's).
-    Returns the curve styles drawn (keys of :data:`CURVE_STYLES`), e.g. for
-    :func:`figure_legend`."""
+def curve_panel(ax, table: pd.DataFrame, panel: str, y: str, ylabel: str | None = None,
+                log_x: bool = False, xscale: float = 1.0, xlabel: str | None = None,
+                markers: dict | None = None, x: str | None = None,
+                legend_loc: str | None = "upper left", styles: bool = True) -> set[str]:
+    """All series of one l(param) or E(param) panel, with a legend of series (their names in
+    mathtext, :func:`replicate.drawing.labels.tex`) and (``styles``) the curve symbols that
+    occur (no legend with ``legend_loc=None``; :func:`place_legends` moves it off the data);
+    ``x``: the column on the x axis (default: the swept parameter's); labels default to the
+    registry's (:func:`replicate.parameters.label`). Returns the curve styles drawn (keys of
+    :data:`CURVE_STYLES`), e.g. for :func:`figure_legend`."""
     sub = table[table["panel"] == panel]
     drawn: set[str] = set()
     if sub.empty:
@@ -104,27 +106,23 @@ def curve_panel(ax, table: pd.DataFrame, panel: str, y: str, ylabel: str, log_x:
     swept = sub.loc[sub["kind"] == "sweep", x].astype(float) * xscale
     xrange = (float(swept.min()), float(swept.max())) if swept.size else None
     for i, (series, g) in enumerate(sub.groupby("series", sort=False)):
-        drawn |= draw_series(ax, g, x, y, f"C{i}", series, xscale, markers=markers,
+        drawn |= draw_series(ax, g, x, y, f"C{i}", tex(str(series)), xscale, markers=markers,
                              xrange=xrange)
     if log_x:
         ax.set_xscale("log")
-        from matplotlib.ticker import NullFormatter, ScalarFormatter
-
         if swept.size and swept.max() / swept.min() < 50:  # short log range: plain numbers
-            ax.xaxis.set_major_formatter(ScalarFormatter())
-            ax.xaxis.set_minor_formatter(NullFormatter())
-            ax.set_xticks(sorted(set(np.round(swept.iloc[[0, -1]].tolist(), 6))
-                                 | set(ticks(swept.min(), swept.max()))))
+            paper_ticks(ax, "x", sorted(set(np.round(swept.iloc[[0, -1]].tolist(), 6))
+                                        | set(ticks(swept.min(), swept.max()))))
     if swept.size:  # the traced curve ends one step past the swept range: clip there
         lo, hi = float(swept.min()), float(swept.max())
         pad = (hi / lo) ** 0.03 if log_x else 0.03 * (hi - lo)
         ax.set_xlim((lo / pad, hi * pad) if log_x else (lo - pad, hi + pad))
-    ax.set_xlabel(xlabel or parameter(param).label)
-    ax.set_ylabel(ylabel)
+    ax.set_xlabel(xlabel or label(x))
+    ax.set_ylabel(ylabel or label(y))
     handles, labels = ax.get_legend_handles_labels()
     style_handles, style_labels = style_legend(drawn if styles else ())
     if legend_loc is not None:
-        ax.legend(handles + style_handles, labels + style_labels, fontsize=6, loc=legend_loc)
+        ax.legend(handles + style_handles, labels + style_labels, loc=legend_loc)
     return drawn
 
 
@@ -145,7 +143,7 @@ def figure_legend(fig, drawn: Collection[str], handles: Sequence = (),
     entries = [*labels, *style_labels]
     if entries:
         fig.legend([*handles, *style_handles], entries, loc="outside lower center",
-                   ncols=len(entries), fontsize=7)
+                   ncols=len(entries))
 
 
 def stability_note(models: Collection[str]) -> str:
@@ -156,21 +154,21 @@ def stability_note(models: Collection[str]) -> str:
     return note
 
 
-def transition_figure(data, rows: Sequence[tuple[str, str, str]], log_x: bool, title: str):
+def transition_figure(data, rows: Sequence[tuple[str, str, str, str]], log_x: bool, title: str):
     """Figs 6 and 7: per row, the shapes either side of a transition (:func:`shapes_panel`)
     and the l and E curves of one panel of the table (:func:`curve_panel`), one series legend
     per row (in the l or the E panel, wherever it covers no data), the curve symbols below the
     panels and, after ``title``, the stability rule. ``rows``: (shapes panel, its title,
-    curve panel)."""
+    curve panel, the curve panels' title: what is fixed along them)."""
     t, shapes = data.table, data.extra["shapes"]
-    fig, axes = figure(len(rows), 3, (11.0, 3.9 * len(rows)))
+    fig, axes = figure(len(rows), 3, (11.0, 4.1 * len(rows)))
     drawn: set[str] = set()
-    for ax, (shape_key, shape_title, key) in zip(axes, rows, strict=True):
+    for ax, (shape_key, shape_title, key, curves_title) in zip(axes, rows, strict=True):
         shapes_panel(ax[0], shapes, shape_key, shape_title)
-        drawn |= curve_panel(ax[1], t, key, "length_nm", "tube length l (nm)", log_x=log_x,
-                             styles=False)
-        drawn |= curve_panel(ax[2], t, key, "energy_pN_nm", "bending energy E (pN nm)",
-                             log_x=log_x, legend_loc=None)
+        drawn |= curve_panel(ax[1], t, key, "length_nm", log_x=log_x, styles=False)
+        drawn |= curve_panel(ax[2], t, key, "energy_pN_nm", log_x=log_x, legend_loc=None)
+        for a in ax[1:]:
+            panel_title(a, curves_title)
     model = data.meta.get("conditions", {}).get("model", "")
     fig.suptitle(f"{title}\n{stability_note([model])}", fontsize=8)
     figure_legend(fig, drawn)

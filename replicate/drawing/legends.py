@@ -2,12 +2,17 @@
 
 :func:`place_legends` moves every legend of a figure to the first place in :data:`LEGEND_LOCS`
 where it covers no data point, inset or text of its axes; :func:`free_box` finds such a place
-for an inset; :func:`covered` is the check the tests apply to every figure.
+for an inset; :func:`covered` and :func:`unused_entries` are the checks the tests apply to every
+figure (nothing covers data; a legend lists only styles that are drawn).
+
+Measuring costs one layout pass and no pixels (:func:`settle`): the figure is laid out once,
+without rendering, and that layout is kept, so that saving the PNG draws it once without laying
+it out again; a legend's place is then tried by its own window extent at each location.
 """
 
 from __future__ import annotations
 
-from collections.abc import Collection, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -74,8 +79,16 @@ def free_box(ax, size: tuple[float, float], corners: Sequence[tuple[float, float
     return [best[0], best[1], w, h]
 
 
-def _renderer(fig):
-    fig.canvas.draw()
+def settle(fig):
+    """Lay ``fig`` out once (constrained layout) without rendering pixels and keep that
+    layout: saving the figure then draws it without laying it out again, and extents measured
+    now are those of the PNG. Returns a renderer for measuring them. Call it once everything
+    that takes room (titles, labels, colour bars, figure legends) is drawn."""
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    if isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine):
+        fig.draw_without_rendering()
+        fig.set_layout_engine("none")
     return fig.canvas.get_renderer()
 
 
@@ -96,29 +109,19 @@ def _covers(ax, bbox, renderer, pts: np.ndarray) -> int:
     return n + sum(bbox.overlaps(b) for b in _obstacles(ax, renderer))
 
 
-def place_legends(fig, outside: bool = False, shared: Sequence[Sequence] = ()) -> None:
+def place_legends(fig, shared: Sequence[Sequence] = ()) -> None:
     """Move each axes legend of ``fig`` that covers data, an inset or a text of its axes to the
     first place in :data:`LEGEND_LOCS` that covers none. ``shared``: groups of axes that show
     the same series (an l and an E panel): the legend of the first may move to another of the
     group where it fits better. Where no place is clear, the legend goes to the place covering
-    least or, with ``outside``, out of the axes on the right (the layout makes room; the other
-    legends are placed again). Call it last, once everything is drawn: the layout fixes the
-    legends' extent in axes fractions."""
-    moved = _place(fig, outside, shared)
-    if moved:  # the axes shrank to make room: place the other legends again, inside
-        _place(fig, False, shared, skip=moved)
-
-
-def _place(fig, outside: bool, shared: Sequence[Sequence], skip: Collection[int] = ()
-           ) -> set[int]:
-    """One pass of :func:`place_legends`; returns the ids of the legends moved out."""
+    least (:func:`covered` then names it). Call it last, once everything is drawn: it lays the
+    figure out (:func:`settle`), which fixes the legends' extent in axes fractions."""
     from matplotlib.legend import Legend
 
-    renderer = _renderer(fig)
-    moved: set[int] = set()
+    renderer = settle(fig)
     for ax in list(fig.axes):
         leg = ax.get_legend()
-        if leg is None or id(leg) in skip:
+        if leg is None:
             continue
         hosts = next((list(g) for g in shared if len(g) and g[0] is ax), [ax])
         cover: dict[tuple[int, str | None], int] = {}
@@ -136,17 +139,10 @@ def _place(fig, outside: bool, shared: Sequence[Sequence], skip: Collection[int]
             else:
                 continue
             break
-        else:
-            if outside:
-                leg = _move_legend(leg, ax)
-                leg._loc = Legend.codes["upper left"]
-                leg.set_bbox_to_anchor((1.02, 1.0), ax.transAxes)
-                moved.add(id(leg))
-            else:  # the least covered place (the first of equals)
-                h, loc = min(cover, key=lambda k: cover[k])
-                leg = _move_legend(leg, hosts[h])
-                leg._loc = where if loc is None else Legend.codes[loc]
-    return moved
+        else:  # the least covered place (the first of equals)
+            h, loc = min(cover, key=lambda k: cover[k])
+            leg = _move_legend(leg, hosts[h])
+            leg._loc = where if loc is None else Legend.codes[loc]
 
 
 def _move_legend(leg, host):
@@ -164,23 +160,76 @@ def _move_legend(leg, host):
     return new
 
 
+def _name(ax) -> str:
+    return ax.get_title(loc="left") or ax.get_title() or ax.get_label()
+
+
 def covered(fig) -> list[str]:
     """What in ``fig`` covers data: for each axes, its legend and each inset that lies over
-    data points of the axes (see :func:`data_fractions`), described in one line each; empty
-    when nothing does. For tests and for checking a figure by eye."""
-    renderer = _renderer(fig)
+    data points, an inset or a text of the axes (see :func:`data_fractions`), and each figure
+    legend that lies over data points of any axes, described in one line each; empty when
+    nothing does. For tests and for checking a figure by eye."""
+    renderer = settle(fig)
     found = []
     for ax in fig.axes:
         pts = data_fractions(ax)
-        title = ax.get_title(loc="left") or ax.get_title() or ax.get_label()
         leg = ax.get_legend()
         if leg is not None:
             n = _covers(ax, leg.get_window_extent(renderer), renderer, pts)
             if n:
-                found.append(f"{title}: legend over {n} data points, insets or texts")
+                found.append(f"{_name(ax)}: legend over {n} data points, insets or texts")
         for child in ax.child_axes:
             box = child.get_tightbbox(renderer).transformed(ax.transAxes.inverted())
             n = _hits(pts, (box.x0, box.y0, box.x1, box.y1), (0.0, 0.0))
             if n:
-                found.append(f"{title}: inset over {n} data points")
+                found.append(f"{_name(ax)}: inset over {n} data points")
+        for leg in fig.legends:
+            box = leg.get_window_extent(renderer).transformed(ax.transAxes.inverted())
+            n = _hits(pts, (box.x0, box.y0, box.x1, box.y1), (0.0, 0.0))
+            if n:
+                found.append(f"{_name(ax)}: figure legend over {n} data points")
+    return found
+
+
+def _style_of(artist) -> tuple:
+    """What a legend entry or a drawn artist looks like: ("line", line style, marker) for a
+    line, ("area", face colour) for a patch or a filled collection."""
+    from matplotlib.colors import to_rgb
+    from matplotlib.lines import Line2D
+
+    if isinstance(artist, Line2D):
+        ls = artist.get_linestyle()
+        return ("line", "None" if ls in ("None", "none", " ", "") else ls,
+                str(artist.get_marker()) if artist.get_marker() not in (None, "") else "None")
+    face = artist.get_facecolor()
+    face = face[0] if getattr(face, "ndim", 1) == 2 and len(face) else face
+    return ("area", tuple(round(c, 3) for c in to_rgb(face)) if len(face) else ())
+
+
+def _drawn_styles(axes) -> set[tuple]:
+    styles = set()
+    for ax in axes:
+        for a in (*ax.lines, *ax.patches, *ax.collections):
+            if not a.get_visible():
+                continue
+            style = _style_of(a)
+            styles.add(style)
+            if style[0] == "line":  # a line with markers shows both its line and its markers
+                styles |= {("line", style[1], "None"), ("line", "None", style[2])}
+    return styles
+
+
+def unused_entries(fig) -> list[str]:
+    """Legend entries of ``fig`` whose style (line style and marker of a line, face colour of
+    an area) no artist of their axes (of any axes, for a figure legend) is drawn with, one
+    line each; empty when every legend lists only styles that occur."""
+    found = []
+    every = [a for ax in fig.axes for a in (ax, *ax.child_axes)]
+    legends = [(ax.get_legend(), [ax, *ax.child_axes]) for ax in fig.axes
+               if ax.get_legend() is not None] + [(leg, every) for leg in fig.legends]
+    for leg, axes in legends:
+        drawn = _drawn_styles(axes)
+        for handle, text in zip(leg.legend_handles, leg.texts, strict=True):
+            if handle is not None and _style_of(handle) not in drawn:
+                found.append(f"legend entry {text.get_text()!r}: no {_style_of(handle)} drawn")
     return found

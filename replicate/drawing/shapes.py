@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..parameters import parameter
-from .style import wrap
+from ..parameters import label, parameter
+from .labels import tex
+from .style import panel_title, wrap
 
 #: Half-width (nm) of the central r-z view of the shape panels; the inset shows the domain.
 VIEW_HALF_WIDTH_NM = 250.0
@@ -20,32 +21,31 @@ def draw_shape(ax, r_nm: np.ndarray, z_nm: np.ndarray, **kwargs) -> None:
     kwargs["color"] = line.get_color()
     ax.plot(-r_nm, z_nm, **kwargs)
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("r (nm)")
-    ax.set_ylabel("z (nm)")
+    ax.set_xlabel(label("r_nm"))
+    ax.set_ylabel(label("z_nm"))
 
 
 def shapes_panel(ax, shapes: pd.DataFrame, panel: str, title: str, half_width: float = 200.0
                  ) -> None:
-    """Shapes before (dashed) and after (solid) a jump in the r-z plane (nm)."""
+    """Shapes before (dashed) and after (solid) a jump in the r-z plane (nm); ``title`` after
+    the panel's letter."""
     sub = shapes[shapes["panel"] == panel] if not shapes.empty else shapes
+    panel_title(ax, title)
     if sub.empty:
         ax.text(0.5, 0.5, "no transition in range", transform=ax.transAxes, ha="center")
-        ax.set_title(title, loc="left", fontweight="bold")
         return
     for role, g in sub.groupby("role", sort=False):
         q = parameter(str(g["swept"].iloc[0]))
-        text = f"{role}: {q.legend(float(g[q.column].iloc[0]))}"
+        text = f"{role}: {q.tex_legend(float(g[q.column].iloc[0]))}"
         draw_shape(ax, g["r_nm"].to_numpy(), g["z_nm"].to_numpy(),
                           ls="--" if role == "before" else "-",
                           color="C3" if role == "before" else "C0",
-                          label=f"{text}, l = {float(g['length_nm'].iloc[0]):.0f} nm")
-    top = max(150.0, 1.6 * float(sub["z_nm"].max()))
+                          label=f"{text}, $l$ = {float(g['length_nm'].iloc[0]):.0f} nm")
+    top = max(150.0, 1.75 * float(sub["z_nm"].max()))
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlim(-half_width, half_width)
     ax.set_ylim(-20.0, top)
-    ax.legend(fontsize=5.5, loc="upper center", title=wrap(str(sub["note"].iloc[0]), 48),
-              title_fontsize=5.5)
-    ax.set_title(title, loc="left", fontweight="bold")
+    ax.legend(loc="upper center", title=tex(wrap(str(sub["note"].iloc[0]), 44)))
 
 
 def shape_panel(ax, curves: list[tuple[str, pd.DataFrame]], domain_r_nm: float,
@@ -72,5 +72,5 @@ def shape_panel(ax, curves: list[tuple[str, pd.DataFrame]], domain_r_nm: float,
                               fill=False, ls="--", lw=0.6, color="k"))
     inset.set_xticks([])
     inset.set_yticks([])
-    inset.set_title(f"whole domain (|r| <= {domain_r_nm:.0f} nm)", fontsize=5, pad=2.5)
-    ax.legend(loc="upper left", fontsize=6, title=legend_title, title_fontsize=6)
+    inset.set_title(rf"whole domain, $|r| \leq$ {domain_r_nm:.0f} nm", fontsize=7, pad=2.5)
+    ax.legend(loc="upper left", title=legend_title)

@@ -8,14 +8,22 @@ from __future__ import annotations
 
 import textwrap
 
-#: The matplotlib rcParams of every figure of the project.
+#: The smallest text of any figure (points): at the saved 150 dpi, 7 pt is 14.6 pixels, readable
+#: at 100 % zoom (checked on every figure by the tests).
+MIN_FONT_PT = 7.0
+
+#: The matplotlib rcParams of every figure of the project. The layout is computed at the dpi
+#: the PNG is saved with, once (:func:`replicate.drawing.legends.settle`).
 STYLE = {
-    "figure.dpi": 110,
+    "figure.dpi": 150,
     "savefig.dpi": 150,
     "font.size": 9,
     "axes.titlesize": 9,
     "axes.labelsize": 9,
-    "legend.fontsize": 7,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "legend.fontsize": MIN_FONT_PT,
+    "legend.title_fontsize": MIN_FONT_PT,
     "legend.frameon": False,
     "axes.spines.top": False,
     "axes.spines.right": False,
@@ -48,6 +56,26 @@ def ticks(lo: float, hi: float) -> list[float]:
         out.append(round(v, 6))
         v *= 2
     return out
+
+
+def paper_ticks(ax, which: str, values) -> None:
+    """Ticks of axis ``which`` (``x`` or ``y``) at ``values`` as plain numbers (21, 42, 84, ...
+    on a log axis instead of 2 x 10^1, ...), no minor labels."""
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
+    axis = getattr(ax, f"{which}axis")
+    axis.set_major_locator(FixedLocator(list(values)))
+    formatter = ScalarFormatter()
+    formatter.set_scientific(False)
+    axis.set_major_formatter(formatter)
+    axis.set_minor_formatter(NullFormatter())
+
+
+def panel_title(ax, text: str = "", **kwargs) -> None:
+    """The panel's title on the left, in bold: the letter :func:`figure` gave it (its place
+    row by row, so the letters run (a), (b), ... whatever the figure) and what it shows."""
+    letter = ax.get_title(loc="left").split(" ")[0]
+    ax.set_title(f"{letter} {text}".strip(), loc="left", fontweight="bold", **kwargs)
 
 
 def wrap(text: str, width: int) -> str:

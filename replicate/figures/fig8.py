@@ -66,12 +66,22 @@ DEFAULT_RESOLUTION = 24
 QUICK_RESOLUTION = 5
 
 
+#: The steepest change of a line without folds counts as its dome-to-tube transition only where
+#: it is pronounced: a slope of l at least this many times the line's median slope. At the
+#: default resolution the crossovers next to a cusp are 2.8-14 times their line's median, the
+#: gentle rise of a dome whose tip passes the tube criterion (l >= 4 R) 1.07-1.42 times: such a
+#: line has no transition in range (its steepest slope is anywhere along it, and a path through
+#: such points bent back into the plane).
+STEEP_FACTOR = 2.0
+
+
 def steepest_between_grid_points(ln: Line, points: list[dict]) -> dict[str, float] | None:
     """On a line without folds whose states go from dome to tube: the midpoint of the interval
     between neighbouring grid points where the tube length changes fastest (per unit x, or per
-    unit log x on a log axis), with its length. Located to one grid step only."""
+    unit log x on a log axis), with its length, if that change is pronounced
+    (:data:`STEEP_FACTOR`; at least four converged points). Located to one grid step only."""
     ok = [p for p in points if p["converged"]]
-    if ln.folds or len(ok) < 3:
+    if ln.folds or len(ok) < 4:
         return None
     shapes = {branch(p["length_nm"], p["radius_nm"]) for p in ok}
     if shapes != {"dome", "tube"}:
@@ -80,7 +90,10 @@ def steepest_between_grid_points(ln: Line, points: list[dict]) -> dict[str, floa
     x = np.array([p["value"] for p in ok])
     u = np.log(x) if log else x
     ell = np.array([p["length_nm"] for p in ok])
-    k = int(np.argmax(np.abs(np.diff(ell) / np.diff(u))))
+    slope = np.abs(np.diff(ell) / np.diff(u))
+    k = int(np.argmax(slope))
+    if slope[k] < STEEP_FACTOR * np.median(slope):
+        return None
     mid = 0.5 * (u[k] + u[k + 1])
     return {"value": float(np.exp(mid) if log else mid),
             "length_nm": float(0.5 * (ell[k] + ell[k + 1]))}
