@@ -144,6 +144,7 @@ class Quantity:
 
 QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     Quantity("length_nm", "tube length", "$l$", "nm"),
+    Quantity("tip_height", "tip height", "$l$", "nm"),  # l where it is prescribed (pulling)
     Quantity("radius_nm", "tube radius", "$R$", "nm"),
     Quantity("energy_pN_nm", "bending energy", "$E$", "pN nm"),
     Quantity("energy_over_kappa", "", r"$E/\kappa$"),

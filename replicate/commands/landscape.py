@@ -275,69 +275,117 @@ def compute(cfg: RunConfig) -> FigureData:
                        "bare": _frame(bare, ["lambda0_pN_per_nm", "length_nm", "force_pN"])})
 
 
+#: Marker of each kind of zero of f(l) (a free state): the dome, the saddle between, the tube.
+ZERO_MARKERS = {"dome": "o", "saddle": "x", "tube": "s"}
+
+#: What the edge condition ``natural`` means, for a title.
+NATURAL_EDGE = "natural edge: its radial traction is the applied tension"
+
+
+def zero_kind(kind: str, window_fraction: float) -> str:
+    """The free state a zero of f(l) is: its own kind where the trace has a dome, a saddle and
+    a tube; a lone minimum of G0(l) (outside the bistable window) is the tube below the window
+    (lambda0 under the lower fold: only the tube exists) and the dome above it."""
+    if kind != "minimum":
+        return "saddle" if kind == "maximum" else kind
+    return "tube" if window_fraction < 0 else "dome"
+
+
+def _profile_panels(ax_f, ax_g, t: pd.DataFrame, zeros: pd.DataFrame, kappa: float) -> None:
+    """(a) f(l) and (b) G0(l) - G0(dome) at several lambda0, their zeros marked by kind."""
+    from matplotlib.lines import Line2D
+
+    kinds: set[str] = set()
+    for k, (series, g) in enumerate(t.groupby("series", sort=False)):
+        c = f"C{k}"
+        lam = g["lambda0_pN_per_nm"].iloc[0]
+        ax_f.plot(g["length_nm"], g["force_pN"], color=c)
+        ax_g.plot(g["length_nm"], g["landscape_kBT"], color=c,
+                  label=rf"$\lambda_0$ = {lam:.4f} pN/nm")
+        z = zeros[zeros["series"] == series]
+        for kind, zz in z.groupby(z.apply(lambda r: zero_kind(r["kind"], r["window_fraction"]),
+                                          axis=1)):
+            for ax, y in ((ax_f, "force_pN"), (ax_g, "landscape_kBT")):
+                ax.plot(zz["length_nm"], zz[y], ZERO_MARKERS[kind], color=c, mfc="none")
+            kinds.add(kind)
+    ax_f.axhline(0.0, color="0.6", lw=0.6)
+    kinds_shown = [k for k in ZERO_MARKERS if k in kinds]
+    ax_f.legend([Line2D([], [], color="k", ls="none", marker=ZERO_MARKERS[k], mfc="none")
+                 for k in kinds_shown], kinds_shown, loc="upper left", title="free states")
+    ax_g.legend(loc="upper center")
+    drawing.panel_title(ax_f, "force at prescribed tip height, " + drawing.value("kappa", kappa))
+    drawing.panel_title(ax_g, "energy landscape along the path")
+    ax_f.set(xlabel=drawing.label("tip_height"), ylabel=drawing.label("force_pN"))
+    ax_g.set(xlabel=drawing.label("tip_height"), ylabel=drawing.label("landscape_kBT"))
+
+
+def _barrier_panel(ax, barriers: pd.DataFrame, meta: dict) -> None:
+    """(c) the barriers dome -> saddle and tube -> saddle against lambda0 at the larger kappa
+    (top axis: lambda0 at the smaller kappa, the same lambda0 R0^2 / kappa)."""
+    cond = meta["conditions"]
+    k_big, k_small = cond["kappa_pN_nm"]
+    for kappa, style in ((k_big, "-"), (k_small, "--")):
+        g = barriers[barriers["kappa_pN_nm"] == kappa].sort_values("lambda0_pN_per_nm")
+        x = g["lambda_tilde"] * k_big / cond["r0_nm"] ** 2  # lambda0 at the larger kappa
+        for which, color in (("dome", "C0"), ("tube", "C3")):
+            ax.plot(x, g[f"barrier_{which}_saddle_kBT"], style, color=color,
+                    label=f"{which} → saddle, " + drawing.value("kappa", kappa))
+            ax.plot(x, g[f"barrier_{which}_saddle_int_kBT"], ".", color=color, ms=3)
+    ax.axhline(1.0, color="0.6", lw=0.6, ls=":")
+    for f in meta["windows"].get(f"kappa={k_big:g}", {}).get("folds", []):
+        ax.axvline(f["lambda0_pN_per_nm"], color="0.5", lw=0.6)
+    ratio = k_small / k_big
+    top = ax.secondary_xaxis("top", functions=(lambda v: v * ratio, lambda v: v / ratio))
+    top.set_xlabel(drawing.label("lambda0") + r" at $\kappa$ = " + f"{k_small:g} pN nm")
+    ax.xaxis.set_major_locator(MaxNLocator(4))
+    top.xaxis.set_major_locator(MaxNLocator(4))
+    ax.legend(loc="upper center")
+    if cond["model"] == "published":
+        ax.text(0.02, 0.02, r"published: $f \neq dG_0/dl$, so lines and dots disagree"
+                "\n(no energy landscape; see docs/landscape.md)", transform=ax.transAxes,
+                fontsize=7, va="bottom")
+    ax.set(xlabel=drawing.label("lambda0") + r" at $\kappa$ = " + f"{k_big:g} pN nm",
+           ylabel=drawing.label("barrier_kBT"))
+    drawing.panel_title(ax, r"barriers (lines: $G_0$ differences; dots: $\int f\,dl$)")
+
+
+def _bare_panel(ax, bare: pd.DataFrame, checks: list[dict], model: str) -> None:
+    """(d) a bare membrane pulled into a tube: f over Derenyi's force at the tension the tube
+    feels, 1 on the plateau; the legend gives the plateau against the applied tension's."""
+    read = {c["lambda0_pN_per_nm"]: c for c in checks if c["model"] == model}
+    for k, (lam, g) in enumerate(bare.groupby("lambda0_pN_per_nm")):
+        c = read.get(lam)
+        note = "" if c is None else f" (plateau {1 + c['relative_to_lambda0']:.4f} " \
+            r"$f_0(\lambda_0)$)"
+        ax.plot(g["length_nm"], g["force_pN"] / g["derenyi_tube_tension_pN"], color=f"C{k}",
+                label=drawing.value("lambda0", lam) + note)
+    ax.axhline(1.0, color="0.4", lw=0.8, ls=":")
+    ax.legend(loc="lower right")
+    drawing.panel_title(ax, "bare membrane, " + drawing.value(
+        "kappa", float(bare["kappa_pN_nm"].iloc[0])))
+    ax.set(xlabel=drawing.label("tip_height"),
+           ylabel=r"$f / f_0$, $f_0 = 2\pi\sqrt{2\kappa\lambda_\mathrm{tube}}$")
+
+
 def plot(data: FigureData):
     """The four panels, from the tables and the sidecar only."""
     t, zeros = data.table, data.extra["zeros"]
     barriers, bare = data.extra["barriers"], data.extra["bare"]
     cond = data.meta["conditions"]
-    k_big, k_small = cond["kappa_pN_nm"]
-    fig, axes = drawing.figure(2, 2, (9.0, 7.0))
+    fig, axes = drawing.figure(2, 2, (9.6, 7.6))
     (ax_f, ax_g), (ax_b, ax_d) = axes
-    marks = {"dome": "o", "saddle": "x", "tube": "s", "minimum": "o", "maximum": "x"}
     if not t.empty:
-        for k, (series, g) in enumerate(t.groupby("series", sort=False)):
-            c = f"C{k}"
-            lam = g["lambda0_pN_per_nm"].iloc[0]
-            ax_f.plot(g["length_nm"], g["force_pN"], color=c, label=f"{lam:.4f} pN/nm")
-            ax_g.plot(g["length_nm"], g["landscape_kBT"], color=c)
-            z = zeros[zeros["series"] == series]
-            for kind, zz in z.groupby("kind"):
-                ax_f.plot(zz["length_nm"], zz["force_pN"], marks[kind], color=c, mfc="none")
-                ax_g.plot(zz["length_nm"], zz["landscape_kBT"], marks[kind], color=c,
-                          mfc="none")
-        ax_f.axhline(0.0, color="0.6", lw=0.6)
-        ax_f.legend(title=r"$\lambda_0$ (o dome, x saddle, s tube)", loc="upper left")
-    ax_f.set(xlabel="tip height l (nm)", ylabel="pole force f (pN)",
-             title=f"force at prescribed tip height, kappa = {k_big:g} pN nm")
-    ax_g.set(xlabel="tip height l (nm)", ylabel=r"$G_0(l) - G_0$(dome) ($k_BT$)",
-             title="energy landscape along the path")
+        _profile_panels(ax_f, ax_g, t, zeros, cond["kappa_pN_nm"][0])
     if not barriers.empty:
-        for kappa, style in ((k_big, "-"), (k_small, "--")):
-            g = barriers[barriers["kappa_pN_nm"] == kappa].sort_values("lambda0_pN_per_nm")
-            x = g["lambda_tilde"] * k_big / cond["r0_nm"] ** 2  # lambda0 at the larger kappa
-            for which, color in (("dome", "C0"), ("tube", "C3")):
-                ax_b.plot(x, g[f"barrier_{which}_saddle_kBT"], style, color=color,
-                          label=f"{which}->saddle, kappa {kappa:g}")
-                ax_b.plot(x, g[f"barrier_{which}_saddle_int_kBT"], ".", color=color, ms=3)
-        ax_b.axhline(1.0, color="0.6", lw=0.6, ls=":")
-        for f in data.meta["windows"].get(f"kappa={k_big:g}", {}).get("folds", []):
-            ax_b.axvline(f["lambda0_pN_per_nm"], color="0.5", lw=0.6)
-        ratio = k_small / k_big
-        top = ax_b.secondary_xaxis("top", functions=(lambda v: v * ratio, lambda v: v / ratio))
-        top.set_xlabel(rf"$\lambda_0$ at kappa {k_small:g} (pN/nm)")
-        ax_b.xaxis.set_major_locator(MaxNLocator(5))
-        top.xaxis.set_major_locator(MaxNLocator(5))
-        ax_b.legend(loc="upper center")
-        if cond["model"] == "published":
-            ax_b.text(0.02, 0.02, "published: f != dG0/dl, so lines and dots disagree\n"
-                      "(no energy landscape; see docs/landscape.md)", transform=ax_b.transAxes,
-                      fontsize=7, va="bottom")
-    ax_b.set(xlabel=rf"$\lambda_0$ at kappa {k_big:g} (pN/nm)", ylabel=r"barrier ($k_BT$)",
-             title="barriers (lines: G0 differences; dots: int f dl)")
+        _barrier_panel(ax_b, barriers, data.meta)
     if not bare.empty:
-        for k, (lam, g) in enumerate(bare.groupby("lambda0_pN_per_nm")):
-            ax_d.plot(g["length_nm"], g["force_pN"] / g["derenyi_pN"], color=f"C{k}",
-                      label=rf"$\lambda_0$ = {lam:g} pN/nm")
-            ax_d.plot(g["length_nm"], g["derenyi_tube_tension_pN"] / g["derenyi_pN"], ":",
-                      color=f"C{k}")
-        ax_d.axhline(1.0, color="0.4", lw=0.8)
-        ax_d.legend(title="dotted: f0 at the tube's tension", loc="lower right")
-        kb = bare["kappa_pN_nm"].iloc[0]
-        ax_d.set_title(f"bare membrane, kappa = {kb:g} pN nm")
-    ax_d.set(xlabel="tip height l (nm)", ylabel=r"$f / f_0$, $f_0 = 2\pi\sqrt{2\kappa\lambda_0}$")
-    fig.suptitle(f"Energy landscape: coat {cond['coat_area_nm2']:,.0f} nm$^2$, D0 = "
-                 f"{cond['d0_per_nm']:g} 1/nm ({cond['model']} model, {cond['edge']} edge "
-                 "condition)", fontsize=8)
+        _bare_panel(ax_d, bare, data.meta.get("derenyi", []), cond["model"])
+    edge = NATURAL_EDGE if cond["edge"] == "natural" else f"{cond['edge']} edge"
+    fig.suptitle("Energy landscape: " + drawing.fixed(
+        {"coat_area": cond["coat_area_nm2"], "d0": cond["d0_per_nm"]}, cond["model"])
+        + f"; {edge}\n" r"(d): $\lambda_\mathrm{tube}$, the tension inside the tube, is within "
+        r"1 % of $\lambda_0$", fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

@@ -36,7 +36,7 @@ from ..thermal import (
     require_landscape_model,
     trace_landscape,
 )
-from .landscape import COAT, D0, KAPPA, KAPPA_SMALL, lambda0_curve
+from .landscape import COAT, D0, KAPPA, KAPPA_SMALL, NATURAL_EDGE, lambda0_curve
 
 #: traced lambda0, as fractions of the bistable window (0, 1: the folds; the Maxwell point is
 #: added); kappa 42 uses the same traces (same lambda0 R0^2 / kappa)
@@ -282,10 +282,30 @@ def _curve_panel(ax, curve: pd.DataFrame, table: pd.DataFrame, kappa: float, max
                     label=r"$\langle l\rangle \pm \sigma_l$")
     ax.plot(x, m, color="C0", lw=1.4, label=r"$\langle l\rangle$")
     ax.axvline(maxwell, color="C3", ls=":", lw=0.8, label="Maxwell point")
-    ax.set(xlabel=r"$\lambda_0$ (pN/nm)", ylabel="tip height l (nm)",
-           title=rf"$\kappa$ = {kappa:g} pN nm" + ("" if legend else " (lines as in a)"))
-    if legend:
-        ax.legend(loc="upper right", fontsize=6)
+    ax.set(xlabel=drawing.label("lambda0"), ylabel=drawing.label("tip_height"))
+    drawing.panel_title(ax, drawing.value("kappa", kappa))
+    if legend:  # one legend for (a, b), below the figure
+        handles, labels = ax.get_legend_handles_labels()
+        ax.figure.legend(handles, ["(a, b): " + labels[0], *labels[1:]],
+                         loc="outside lower center", ncols=len(labels))
+
+
+def _density_panel(ax, density: pd.DataFrame, kappas: list[float]) -> None:
+    """p(l) at the Maxwell point and the two folds (colour) for each kappa (line style), with
+    a legend of the colours and of the styles."""
+    from matplotlib.lines import Line2D
+
+    styles = {kappas[0]: "-", kappas[1]: "--"}
+    names = {"maxwell": "Maxwell point", "lower_fold": "lower fold", "upper_fold": "upper fold"}
+    colors = {at: f"C{k + 2}" for k, at in enumerate(names)}
+    for (at, kappa), g in density.groupby(["at", "kappa_pN_nm"], sort=False):
+        ax.plot(g["length_nm"], g["density_per_nm"], styles[kappa], color=colors[at])
+    shown = [at for at in names if at in set(density["at"])]
+    handles = [Line2D([], [], color=colors[at]) for at in shown]
+    handles += [Line2D([], [], color="k", ls=styles[k]) for k in kappas]
+    ax.legend(handles, [names[at] for at in shown] + [drawing.value("kappa", k) for k in kappas],
+              loc="upper right")
+    ax.set(xlabel=drawing.label("tip_height"), ylabel=drawing.label("density_per_nm"))
 
 
 def plot(data: FigureData):
@@ -293,41 +313,37 @@ def plot(data: FigureData):
     table, density, curve = data.table, data.extra["density"], data.extra["curve"]
     meta, v = data.meta, data.meta["verdict"]
     kappas = meta["conditions"]["kappa_pN_nm"]
-    fig, axes = drawing.figure(2, 2, (9.0, 7.0))
+    fig, axes = drawing.figure(2, 2, (9.6, 7.6))
     (ax_a, ax_b), (ax_c, ax_d) = axes
     for ax, kappa in ((ax_a, kappas[0]), (ax_b, kappas[1])):
         _curve_panel(ax, curve, table, kappa, v[f"kappa{kappa:g}_maxwell_lambda0_pN_per_nm"],
                      ax is ax_a)
-    ax_c.axvspan(0.0, 1.0, color="0.9", label="bistable window")
+    ax_c.axvspan(0.0, 1.0, facecolor="0.88", edgecolor="0.55", lw=0.6, label="bistable window")
     for k, kappa in enumerate(kappas):
         t = table[table["kappa_pN_nm"] == kappa].sort_values("window_fraction")
         ratio = v[f"kappa{kappa:g}_width_10_90_over_window"]
-        label = rf"$\kappa$ = {kappa:g} pN nm" + ("" if ratio is None else
-                                                  f": {ratio:.2f} windows")
+        label = drawing.value("kappa", kappa) + ("" if ratio is None else
+                                                 f": {ratio:.2f} windows")
         ax_c.plot(t["window_fraction"], t["tube_probability"], color=f"C{k}", label=label)
     for level in (0.1, 0.9):
         ax_c.axhline(level, color="0.5", ls=":", lw=0.8)
     ax_c.set(xlabel=r"window fraction $(\lambda_0 - \lambda_{fold,1}) / (\lambda_{fold,2} - "
-                    r"\lambda_{fold,1})$", ylabel="tube-side probability P(l > saddle)",
-             title=f"T = {meta['conditions']['temperature_K']:g} K")
-    ax_c.legend(loc="center right", fontsize=6, title="10-90 % width of P", title_fontsize=6)
-    styles = {kappas[0]: "-", kappas[1]: "--"}
-    names = {"maxwell": "Maxwell point", "lower_fold": "lower fold", "upper_fold": "upper fold"}
-    colors = {at: f"C{k + 2}" for k, at in enumerate(names)}
-    for (at, kappa), g in density.groupby(["at", "kappa_pN_nm"], sort=False):
-        ax_d.plot(g["length_nm"], g["density_per_nm"], styles[kappa], color=colors[at],
-                  label=rf"{names[at]}, $\kappa$ = {kappa:g}")
+                    r"\lambda_{fold,1})$", ylabel=drawing.label("tube_probability"))
+    drawing.panel_title(ax_c, f"tube-side probability at {meta['conditions']['temperature_K']:g}"
+                        " K (legend: its 10-90 % width)")
+    ax_c.legend(loc="center right")
+    _density_panel(ax_d, density, kappas)
     ax_d.axvline(meta["maxwell_free_states"]["saddle"]["length_nm"], color="0.5", lw=0.6,
                  ls=":")
-    ax_d.set(xlabel="tip height l (nm)", ylabel=r"$p(l)$ (1/nm)",
-             title="p(l) (dotted: the saddle at the Maxwell point)")
-    ax_d.legend(loc="upper right", fontsize=6)
+    drawing.panel_title(ax_d, "$p(l)$ (dotted: the saddle at the Maxwell point)")
     cond = meta["conditions"]
-    fig.suptitle(f"Tip height at {cond['temperature_K']:g} K along the pulled path: coat "
-                 f"{cond['coat_area_nm2']:,.0f} nm$^2$, D0 = {cond['d0_per_nm']:g} 1/nm, "
-                 f"{cond['model']} model, {cond['edge']} edge\none-coordinate reduction "
-                 "along the axisymmetric constrained minimum (no fluctuation determinant, "
+    edge = NATURAL_EDGE if cond["edge"] == "natural" else f"{cond['edge']} edge"
+    fig.suptitle(f"Tip height at {cond['temperature_K']:g} K along the pulled path: "
+                 + drawing.fixed({"coat_area": cond["coat_area_nm2"], "d0": cond["d0_per_nm"]},
+                                 cond["model"]) + f"; {edge}\none-coordinate reduction along "
+                 "the axisymmetric constrained minimum (no fluctuation determinant, "
                  "axisymmetric paths only)", fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

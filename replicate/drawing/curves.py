@@ -117,6 +117,11 @@ def curve_panel(ax, table: pd.DataFrame, panel: str, y: str, ylabel: str | None 
         lo, hi = float(swept.min()), float(swept.max())
         pad = (hi / lo) ** 0.03 if log_x else 0.03 * (hi - lo)
         ax.set_xlim((lo / pad, hi * pad) if log_x else (lo - pad, hi + pad))
+    if param == "coat_area":  # 25,000 ... 60,000: a few ticks, thousands separated
+        from matplotlib.ticker import FuncFormatter, MaxNLocator
+
+        ax.xaxis.set_major_locator(MaxNLocator(4))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}"))
     ax.set_xlabel(xlabel or label(x))
     ax.set_ylabel(ylabel or label(y))
     handles, labels = ax.get_legend_handles_labels()
@@ -124,6 +129,26 @@ def curve_panel(ax, table: pd.DataFrame, panel: str, y: str, ylabel: str | None 
     if legend_loc is not None:
         ax.legend(handles + style_handles, labels + style_labels, loc=legend_loc)
     return drawn
+
+
+def partly_traced(table: pd.DataFrame, panel: str) -> str:
+    """The series of ``panel`` whose traced curve covers less of the swept range than its sweep
+    points do (``kappa = 21 pN nm: D0 0.0184-0.02``, in mathtext), '' if none: what a caption
+    must say when a curve is drawn only over a window."""
+    sub = table[table["panel"] == panel]
+    if sub.empty:
+        return ""
+    q = parameter(sub["swept"].iloc[0])
+    out = []
+    for series, g in sub.groupby("series", sort=False):
+        sweep = g.loc[g["kind"] == "sweep", q.column].astype(float)
+        curve = g.loc[g["kind"] == "curve", q.column].astype(float)
+        if sweep.empty or curve.empty:
+            continue
+        span = sweep.max() - sweep.min()
+        if curve.min() > sweep.min() + 0.05 * span or curve.max() < sweep.max() - 0.05 * span:
+            out.append(f"{tex(str(series))}: {q.tex} {curve.min():.4g}-{curve.max():.4g}")
+    return ", ".join(out)
 
 
 def style_legend(drawn: Collection[str]) -> tuple[list, list[str]]:
@@ -170,7 +195,11 @@ def transition_figure(data, rows: Sequence[tuple[str, str, str, str]], log_x: bo
         for a in ax[1:]:
             panel_title(a, curves_title)
     model = data.meta.get("conditions", {}).get("model", "")
-    fig.suptitle(f"{title}\n{stability_note([model])}", fontsize=8)
+    partial = [partly_traced(t, key) for _, _, key, _ in rows]
+    partial = "; ".join(p for p in partial if p)
+    fig.suptitle(f"{title}\n{stability_note([model])}"
+                 + (f"\ntraced over part of the range only: {partial}" if partial else ""),
+                 fontsize=8)
     figure_legend(fig, drawn)
     place_legends(fig, shared=[ax[1:] for ax in axes])
     return fig

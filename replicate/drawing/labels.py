@@ -42,7 +42,7 @@ def tex(text: str) -> str:
     parts = re.split(r"(\$[^$]*\$)", text)
     for i in range(0, len(parts), 2):  # the even parts are outside math
         s = _SYMBOL.sub(lambda m: PLAIN_SYMBOLS[m.group(1)], parts[i])
-        parts[i] = tex_unit(_COAT.sub(PARAMETERS["coat_area"].tex, s))
+        parts[i] = tex_unit(_COAT.sub(lambda _: PARAMETERS["coat_area"].tex, s))
     return "".join(parts)
 
 

@@ -191,12 +191,31 @@ def covered(fig) -> list[str]:
     return found
 
 
+def _scatter_marker(coll) -> str | None:
+    """The marker a scatter collection draws (one of the common ones), None if it is none."""
+    from matplotlib.markers import MarkerStyle
+
+    paths = coll.get_paths()
+    if not paths:
+        return None
+    vertices = paths[0].vertices
+    for m in ("o", "s", "^", "v", "x", "*", "D", "d", "+", "<", ">", "p", "h", "."):
+        style = MarkerStyle(m)
+        ref = style.get_path().transformed(style.get_transform()).vertices
+        if ref.shape == vertices.shape and np.allclose(ref, vertices, atol=1e-6):
+            return m
+    return None
+
+
 def _style_of(artist) -> tuple:
     """What a legend entry or a drawn artist looks like: ("line", line style, marker) for a
-    line, ("area", face colour) for a patch or a filled collection."""
+    line or a scatter collection, ("area", face colour) for a patch or a filled collection."""
+    from matplotlib.collections import PathCollection
     from matplotlib.colors import to_rgb
     from matplotlib.lines import Line2D
 
+    if isinstance(artist, PathCollection) and _scatter_marker(artist) is not None:
+        return ("line", "None", _scatter_marker(artist))
     if isinstance(artist, Line2D):
         ls = artist.get_linestyle()
         return ("line", "None" if ls in ("None", "none", " ", "") else ls,
@@ -230,6 +249,13 @@ def unused_entries(fig) -> list[str]:
     for leg, axes in legends:
         drawn = _drawn_styles(axes)
         for handle, text in zip(leg.legend_handles, leg.texts, strict=True):
-            if handle is not None and _style_of(handle) not in drawn:
-                found.append(f"legend entry {text.get_text()!r}: no {_style_of(handle)} drawn")
+            style = None if handle is None else _style_of(handle)
+            if style is None or style in drawn:
+                continue
+            # a line with markers is drawn if its line style and its marker are (a curve
+            # under scatter points)
+            if style[0] == "line" and all(part in drawn for part in (
+                    ("line", style[1], "None"), ("line", "None", style[2]))):
+                continue
+            found.append(f"legend entry {text.get_text()!r}: no {style} drawn")
     return found

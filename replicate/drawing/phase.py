@@ -45,13 +45,13 @@ def draw_folds(ax, curves: pd.DataFrame, x: str, y: str, log_y: bool,
     if band is not None:
         grid, xa, xb = band
         ax.fill_betweenx(grid, xa, xb, facecolor=BISTABLE_COLOR, edgecolor=BISTABLE_COLOR,
-                         linewidth=1.0, alpha=0.85, zorder=3,
+                         linewidth=1.2, zorder=3,
                          label="bistable" if labels else None)
     labelled = set()
     for name, g in curves.groupby("fold", sort=False):
         color = (colors or {}).get(str(name), "k")
         text = f"{name} fold" if colors else "fold (continued)"
-        ax.plot(g[x].to_numpy(float), g[y].to_numpy(float), "-", color=color, lw=0.8, zorder=4,
+        ax.plot(g[x].to_numpy(float), g[y].to_numpy(float), "-", color=color, lw=0.6, zorder=4,
                 label=text if labels and text not in labelled else None)
         labelled.add(text)
     cusp = curves[curves["cusp"].astype(bool)]

@@ -72,5 +72,5 @@ def shape_panel(ax, curves: list[tuple[str, pd.DataFrame]], domain_r_nm: float,
                               fill=False, ls="--", lw=0.6, color="k"))
     inset.set_xticks([])
     inset.set_yticks([])
-    inset.set_title(rf"whole domain, $|r| \leq$ {domain_r_nm:.0f} nm", fontsize=7, pad=2.5)
+    inset.set_title("whole domain", fontsize=7, pad=2.5)
     ax.legend(loc="upper left", title=legend_title)

@@ -25,6 +25,7 @@ STYLE = {
     "legend.fontsize": MIN_FONT_PT,
     "legend.title_fontsize": MIN_FONT_PT,
     "legend.frameon": False,
+    "legend.handlelength": 1.6,
     "axes.spines.top": False,
     "axes.spines.right": False,
     "lines.linewidth": 1.4,

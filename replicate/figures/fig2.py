@@ -83,8 +83,8 @@ def plot(data: FigureData):
         ax.plot(sign * r, 0 * r, color="0.6", lw=2)
         ax.plot(sign * r[coat], 0 * r[coat], color="tab:orange", lw=4)
         ax.plot(sign * r[cap], 0 * r[cap], color="tab:red", lw=4)
-    ax.plot([], [], color="tab:red", lw=4, label="cap: C0 = 2 D0, D0 = 0")
-    ax.plot([], [], color="tab:orange", lw=4, label="coat: C0 = D0")
+    ax.plot([], [], color="tab:red", lw=4, label="cap: $C_0 = 2D_0$, no deviatoric curvature")
+    ax.plot([], [], color="tab:orange", lw=4, label="coat: $C_0 = D_0$")
     ax.plot([], [], color="0.6", lw=2, label="bare membrane")
     ax.annotate("", xy=(r.max(), -25), xytext=(0, -25),
                 arrowprops={"arrowstyle": "<->", "lw": 0.8})
@@ -93,16 +93,17 @@ def plot(data: FigureData):
                 arrowprops={"arrowstyle": "->", "lw": 0.6})
     ax.axvline(0, color="k", ls=":", lw=0.6)
     ax.set_ylim(-80, 140)
-    ax.set_xlabel("r (nm)")
+    ax.set_xlabel(drawing.label("r_nm"))
     ax.set_yticks([])
-    ax.set_title("(a) flat domain (axis dotted)", loc="left", fontweight="bold")
-    ax.legend(loc="upper left", fontsize=6)
+    drawing.panel_title(ax, "flat domain (axis dotted)")
+    ax.legend(loc="upper left")
 
     ax = axes[0, 1]
-    ax.plot(solved["arclength_nm"], solved["C0_per_nm"], label="C0(s)")
-    ax.plot(solved["arclength_nm"], solved["D0_per_nm"], ls="--", label="D0(s)")
-    ax.set_xlabel("arclength s (nm)")
+    ax.plot(solved["arclength_nm"], solved["C0_per_nm"], label="$C_0(s)$")
+    ax.plot(solved["arclength_nm"], solved["D0_per_nm"], ls="--", label="$D_0(s)$")
+    ax.set_xlabel(drawing.label("arclength_nm"))
     ax.set_ylabel("spontaneous curvature (1/nm)")
+    drawing.panel_title(ax, "coat profiles of the solved shape")
     edge = float(data.meta["solved_coat_edge_arclength_nm"])
     ax.set_xlim(0, min(float(solved["arclength_nm"].max()), 2.0 * edge))
     ax.legend(loc="upper right")
@@ -117,10 +118,12 @@ def plot(data: FigureData):
     ax.set_xlim(-drawing.VIEW_HALF_WIDTH_NM, drawing.VIEW_HALF_WIDTH_NM)
     ax.set_ylim(-20, max(120.0, 1.15 * float(solved["z_nm"].max())))
     p = data.meta["parameters"]
-    ax.set_title("(c) solved shape", loc="left", fontweight="bold")
-    ax.text(0.02, 0.98, f"lambda0 = {p['lambda0']:g} pN/nm\nkappa = {p['kappa']:g} pN nm",
-            transform=ax.transAxes, va="top", fontsize=6)
-    ax.legend(loc="upper right", fontsize=6)
+    drawing.panel_title(ax, "solved shape")
+    ax.legend(loc="upper right")
+    fig.suptitle("Fig 2: " + drawing.fixed({k: p[k] for k in ("kappa", "lambda0", "d0",
+                                                                "coat_area")}, p["model"]),
+                 fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

@@ -27,7 +27,7 @@ from .. import drawing, paper
 from ..continuation import SweepPoint
 from ..membrane import natural_sweep
 from ..model import LAM, Params
-from ..parameters import columns
+from ..parameters import columns, parameter
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..rows import summary_row
 from ..series import dense_grid
@@ -207,14 +207,19 @@ def _findings(table: pd.DataFrame) -> dict:
 
 
 def plot(data: FigureData):
+    """The paper's (a), (b), (c) and, as (d), the deviation of (a)'s radii from the ideal
+    cylinder (the project's)."""
     df = data.table
-    fig, axes = drawing.figure(2, 2, (10.0, 7.6))
+    fig, axes = drawing.figure(2, 2, (10.0, 7.8))
     df = df[df["converged"]]
     a = df[df["panel"] == "a"]
     _radius_panel(axes[0, 0], a)
-    _deviation_panel(axes[0, 1], a)
-    _length_tension_panel(axes[1, 0], df[df["panel"] == "b"])
-    _length_coat_panel(axes[1, 1], df[df["panel"] == "c"], data.meta.get("regime_change_c") or {})
+    _length_tension_panel(axes[0, 1], df[df["panel"] == "b"])
+    _length_coat_panel(axes[1, 0], df[df["panel"] == "c"], data.meta.get("regime_change_c") or {})
+    _deviation_panel(axes[1, 1], a)
+    model = data.meta.get("config", {}).get("model", "")
+    fig.suptitle(f"Fig 5 ({model} model): scaling of the tube radius and length; (d): how far "
+                 "(a)'s radii are from the ideal cylinder", fontsize=8)
     drawing.place_legends(fig)
     return fig
 
@@ -251,12 +256,12 @@ def _radius_panel(ax, a: pd.DataFrame) -> None:
                            1.3 * g["lambda_eff_boundary_pN_per_nm"].max(), 100)
         ax.plot(lam, np.sqrt(kappa / (2 * lam)), color=col, lw=0.9)
         handles.append(Line2D([], [], color=col, marker=m, ms=3, lw=0.9))
-        labels.append(f"kappa {kappa:g} pN nm")
+        labels.append(drawing.value("kappa", kappa))
     handles += [Line2D([], [], color="k", marker="o", ms=3, ls="none"),
                 Line2D([], [], color="k", marker="o", ms=5, ls="none", mfc="none"),
                 Line2D([], [], color="k", lw=0.9)]
-    labels += ["lambda = lambda0 (boundary)", "lambda = lambda_tube (inside)",
-               "R = sqrt(kappa / (2 lambda_eff))"]
+    labels += [r"$\lambda = \lambda_0$ (at the boundary)",
+               r"$\lambda = \lambda_\mathrm{tube}$ (inside the tube)", IDEAL_RADIUS]
     ax.set_xscale("log")
     ax.set_yscale("log")
     for axis in (ax.xaxis, ax.yaxis):
@@ -264,24 +269,35 @@ def _radius_panel(ax, a: pd.DataFrame) -> None:
         axis.set_minor_formatter(NullFormatter())
     ax.set_yticks([20, 30, 40])
     ax.set_xticks([0.02, 0.05, 0.1, 0.2])
-    ax.set_xlabel("lambda_eff = lambda + 2 kappa D0^2 (pN/nm)")
-    ax.set_ylabel("tube radius R (nm)")
-    ax.legend(handles, labels, fontsize=6, loc="lower left")
-    ax.set_title("(a) tubes (l >= 6 R), coat 37,700 nm$^2$", loc="left", fontweight="bold")
+    ax.set_xlabel(drawing.label("lambda_eff_pN_per_nm"))
+    ax.set_ylabel(drawing.label("radius_nm"))
+    ax.legend(handles, labels, loc="lower left")
+    drawing.panel_title(ax, rf"tubes ($l \geq {LONG_TUBE_ASPECT:g}R$), "
+                        + drawing.value("coat_area", _coat(a)))
+
+
+#: The ideal cylinder's radius (Derenyi et al.) with the coat's effective tension.
+IDEAL_RADIUS = r"$R = \sqrt{\kappa / 2\lambda_\mathrm{eff}}$"
+
+
+def _coat(df: pd.DataFrame) -> float:
+    return float(df["coat_area_nm2"].iloc[0]) if len(df) else float("nan")
 
 
 def _deviation_panel(ax, a: pd.DataFrame) -> None:
     for kappa, g in a.groupby("kappa_pN_nm"):
         m, col = _kappa_style(kappa)
+        k = drawing.value("kappa", kappa)
         _filled_and_hollow(ax, (g["lambda0_pN_per_nm"], 100 * g["R_rel_dev_boundary"]),
                            (g["lambda0_pN_per_nm"], 100 * g["R_rel_dev_tube"]), m, col,
-                           (f"kappa {kappa:g}: from lambda0", f"kappa {kappa:g}: from lambda_tube"))
+                           (rf"{k}: $\lambda = \lambda_0$",
+                            rf"{k}: $\lambda = \lambda_\mathrm{{tube}}$"))
     ax.axhline(0, color="k", lw=0.5)
     ax.set_xscale("log")
-    ax.set_xlabel("lambda0 (pN/nm)")
-    ax.set_ylabel("R / sqrt(kappa/(2 lambda_eff)) - 1 (%)")
-    ax.legend(fontsize=6, loc="upper left", title="lambda_eff", title_fontsize=6)
-    ax.set_title("(a') deviation from the ideal cylinder", loc="left", fontweight="bold")
+    ax.set_xlabel(drawing.label("lambda0"))
+    ax.set_ylabel(r"$R\,/\sqrt{\kappa/2\lambda_\mathrm{eff}} - 1$ (%)")
+    ax.legend(loc="upper left")
+    drawing.panel_title(ax, "deviation of (a) from the ideal cylinder")
 
 
 def _length_tension_panel(ax, b: pd.DataFrame) -> None:
@@ -294,34 +310,38 @@ def _length_tension_panel(ax, b: pd.DataFrame) -> None:
                 ms=2.5, lw=0.9, ls="-" if kappa == min(MARKERS) else "--", color=colors[d0],
                 mfc="none" if kappa != min(MARKERS) else colors[d0])
     handles = [Line2D([], [], color=colors[d0], lw=1.5) for d0 in d0s]
-    labels = [f"D0 {d0:g} 1/nm" for d0 in d0s]
+    labels = [drawing.value("d0", d0) for d0 in d0s]
     for kappa in sorted(b["kappa_pN_nm"].unique()):
         m = _kappa_style(kappa)[0]
         handles.append(Line2D([], [], color="k", marker=m, ms=3, lw=0.9,
                               ls="-" if kappa == min(MARKERS) else "--",
                               mfc="none" if kappa != min(MARKERS) else "k"))
-        labels.append(f"kappa {kappa:g} pN nm")
+        labels.append(drawing.value("kappa", kappa))
     ax.set_xscale("log")
-    ax.set_xlabel("lambda0 / (kappa D0^2)")
-    ax.set_ylabel("tube length l (nm)")
-    ax.legend(handles, labels, fontsize=6, loc="lower left")
-    ax.set_title("(b) coat 37,700 nm$^2$, decreasing lambda0", loc="left", fontweight="bold")
+    ax.set_xlabel(drawing.label("lambda0_over_kappa_d0sq"))
+    ax.set_ylabel(drawing.label("length_nm"))
+    ax.legend(handles, labels, loc="lower left")
+    drawing.panel_title(ax, drawing.value("coat_area", _coat(b)) + r", decreasing $\lambda_0$")
 
 
 def _length_coat_panel(ax, c: pd.DataFrame, regime: dict) -> None:
     for coat, g in c.groupby("coat_area_nm2"):
         ax.plot(g["sqrt_coat_area_times_d0"], g["length_nm"], marker="o", ms=2.5, lw=0.9,
-                label=f"coat {coat:,.0f} nm$^2$")
+                label=drawing.value("coat_area", coat))
     lo, hi = paper.REGIME_CHANGE_LENGTH_NM
-    ax.axhspan(lo, hi, color="0.9", zorder=0, label=f"paper: regime change l {lo:g}-{hi:g} nm")
+    ax.axhspan(lo, hi, color="0.9", zorder=0,
+               label=f"paper: regime change at $l$ = {lo:g}-{hi:g} nm")
     for k in regime.get("per_curve", []):
         ax.axvline(k["x_mid"], color="0.5", ls=":", lw=0.7)
-    ax.set_xlabel("sqrt(a_coat) D0  (a_coat in nm$^2$, D0 in 1/nm)")
-    ax.set_ylabel("tube length l (nm)")
-    ax.legend(fontsize=6, loc="upper left")
-    ax.set_title("(c) kappa 42 pN nm, lambda0 0.01 pN/nm", loc="left", fontweight="bold")
+    ax.set_xlabel(drawing.label("sqrt_coat_area_times_d0")
+                  + r" ($a_\mathrm{coat}$ in nm$^2$, $D_0$ in 1/nm)")
+    ax.set_ylabel(drawing.label("length_nm"))
+    ax.legend(loc="upper left")
+    held = {k: float(c[parameter(k).column].iloc[0]) for k in ("kappa", "lambda0")} \
+        if len(c) else {}
+    drawing.panel_title(ax, drawing.fixed(held) + r", increasing $D_0$")
     ax.text(0.98, 0.02, "dotted: steepest rise per curve", transform=ax.transAxes,
-            ha="right", fontsize=6)
+            ha="right", fontsize=7)
 
 
 SPEC = FigureSpec(

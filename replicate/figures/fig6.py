@@ -101,10 +101,12 @@ def lambda_tilde_check(found: dict[str, Series]) -> dict:
 def plot(data: FigureData):
     model = data.meta.get("conditions", {}).get("model", "")
     return drawing.transition_figure(
-        data, [("a", "(a) decreasing lambda0, kappa = 168 pN nm", "bc"),
-               ("d", "(d) increasing kappa, lambda0 = 0.01 pN/nm", "ef")], log_x=True,
-        title=f"Fig 6: coat 37,700 nm$^2$, D0 = 0.015 1/nm ({model} model); sweep points: "
-              "lambda0 decreasing (v), kappa increasing (^)")
+        data, [("a", r"decreasing $\lambda_0$, " + drawing.value("kappa", 168.0), "bc",
+                r"$\lambda_0$ swept at several $\kappa$"),
+               ("d", r"increasing $\kappa$, " + drawing.value("lambda0", 0.01), "ef",
+                r"$\kappa$ swept at several $\lambda_0$")], log_x=True,
+        title="Fig 6: " + drawing.fixed({"coat_area": COAT, "d0": D0}, model)
+              + r"; sweep points: $\lambda_0$ decreasing (▼), $\kappa$ increasing (▲)")
 
 
 SPEC = FigureSpec(

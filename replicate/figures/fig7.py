@@ -15,10 +15,10 @@ coat areas 25,312-62,832 nm^2 (the lowest and highest of its Figs 3, 4); Table 2
 2.5e4-5e4 nm^2, so like Figs 3/4 this figure extends past it, to 62,832. The CSV's rows span
 exactly these ranges (the traced curves are cut at the range ends, where a state is solved).
 
-D0 traces are slow (~1 s a point: the coat curvature enters every coat profile), so each D0
-curve is traced only over a window around the jump its sweep shows (``D0_WINDOW`` either side;
-the windows are in the sidecar, and the curve rows of (b, c) span them); coat-area curves are
-traced over the whole range.
+Every curve is traced over the whole range (D0 0.010-0.020 takes 50-90 traced points per
+kappa). ``--quick`` traces each D0 curve only over a window around the jump its sweep shows
+(``QUICK_D0_WINDOW`` either side), which the figure's caption states; the traced ranges are in
+the sidecar (``d0_trace_windows_per_nm``), and the curve rows of (b, c) span them.
 """
 
 from __future__ import annotations
@@ -43,7 +43,10 @@ KAPPAS = QUICK_KAPPAS = (21.0, 42.0, 84.0, 168.0)
 D0S, QUICK_D0S = (0.010, 0.0125, 0.015, 0.017), (0.010, 0.015, 0.017)
 N_COATS, QUICK_N_COATS = 14, 10  # sweep values over COAT_RANGE, evenly spaced
 SHAPE_KAPPA, SHAPE_D0 = 42.0, 0.017
-D0_WINDOW, QUICK_D0_WINDOW = 0.0006, 0.0002  # 1/nm, either side of the sweep's jump
+#: Half width (1/nm) of the D0 window traced around the sweep's jump with --quick (the default
+#: traces the whole range); D0_WINDOW: the window :mod:`replicate.studies` traces around a fold
+#: pair of its variational curves.
+D0_WINDOW, QUICK_D0_WINDOW = 0.0006, 0.0002
 KAPPA_READING = ("kappa = 21, 42, 84, 168 pN nm: our reading of the paper's four kappa "
                  "curves (its list was not retrieved)")
 COAT_NOTE = ("coat areas 25,312-62,832 nm^2, the paper's lowest and highest (Figs 3, 4); "
@@ -51,15 +54,18 @@ COAT_NOTE = ("coat areas 25,312-62,832 nm^2, the paper's lowest and highest (Fig
 
 
 def d0_series(base: Params, cfg: RunConfig) -> tuple[Series, list[float]]:
-    """Sweep D0 over the whole range, then trace the curve over a window around the jump."""
+    """Sweep D0 over the whole range, then trace the curve over it (``--quick``: over a window
+    around the sweep's jump)."""
     values = d0_values(cfg.quick)
     # no curve yet: a failed step is solved cold; a step that lands on the unstable branch is
     # detected once the curve is traced, and the sweep is then redone with it
     visited = natural_sweep(base.with_(d0=values[0]), "d0", values, cfg.settings)
+    window = list(D0_RANGE)
     jmp = jump(visited)
-    w = QUICK_D0_WINDOW if cfg.quick else D0_WINDOW
-    centre = (jmp["value_before"], jmp["value_after"]) if jmp else D0_RANGE
-    window = [max(D0_RANGE[0], min(centre) - w), min(D0_RANGE[1], max(centre) + w)]
+    if cfg.quick and jmp:
+        centre = (jmp["value_before"], jmp["value_after"])
+        window = [max(D0_RANGE[0], min(centre) - QUICK_D0_WINDOW),
+                  min(D0_RANGE[1], max(centre) + QUICK_D0_WINDOW)]
     an = membrane.curve(base, "d0", *window, cfg.settings)
     if any(v.state is not None and unstable_length(an, v.state.length_nm)
            for v in visited):  # a long step landed on the middle branch: redo with the curve
@@ -120,11 +126,14 @@ def compute(cfg: RunConfig) -> FigureData:
 def plot(data: FigureData):
     model = data.meta.get("conditions", {}).get("model", "")
     return drawing.transition_figure(
-        data, [("a", "(a) increasing D0, kappa = 42 pN nm", "bc"),
-               ("d", f"(d) increasing coat area, D0 = {SHAPE_D0:g} 1/nm", "ef")], log_x=False,
-        title=f"Fig 7: kappa = 42 pN nm (b, c: four kappa, our reading of the paper's), "
-              f"lambda0 = 0.01 pN/nm ({model} model); sweep points: increasing D0 / coat area "
-              "(^); (b, c): coat 37,700 nm$^2$")
+        data, [("a", r"increasing $D_0$, " + drawing.value("kappa", SHAPE_KAPPA), "bc",
+                r"$D_0$ swept at four $\kappa$ (our reading)"),
+               ("d", r"increasing $a_\mathrm{coat}$, " + drawing.value("d0", SHAPE_D0), "ef",
+                r"$a_\mathrm{coat}$ swept at several $D_0$, " + drawing.value("kappa", KAPPA))],
+        log_x=False,
+        title="Fig 7: " + drawing.fixed({"lambda0": LAMBDA0}, model) + "; (a-c) "
+              + drawing.value("coat_area", 37700.0) + r"; sweep points: $D_0$ / $a_\mathrm{coat}$"
+              " increasing (▲)")
 
 
 SPEC = FigureSpec(
@@ -140,6 +149,6 @@ SPEC = FigureSpec(
     accuracy="Lengths and energies to ~1e-4 relative at tol 1e-4 (1e-3 with --quick). Fold "
              "values are stationary points of the parameter along the curve (refined to 1e-3 "
              "nm in length): D0 folds agree to ~1e-6 1/nm and coat-area folds to ~1 nm^2 "
-             "between tol 1e-4 and 1e-5 (tests/test_figures_6_7.py). D0 curves are traced "
-             "only in a window around the sweep's jump.",
+             "between tol 1e-4 and 1e-5 (tests/test_figures_6_7.py). With --quick the D0 "
+             "curves are traced only in a window around the sweep's jump.",
 )

@@ -301,8 +301,8 @@ def compute(cfg: RunConfig) -> FigureData:
                                     "foldcurves": curve_table(boundaries)})
 
 
-QUANTITIES = (("energy_over_kappa", r"$E/\kappa$"), ("length_nm", "tube length (nm)"),
-              ("radius_nm", "tube radius (nm)"))
+#: The colour-mapped quantity of each column of panels.
+QUANTITIES = ("energy_over_kappa", "length_nm", "radius_nm")
 
 
 def _edges(values: np.ndarray, log: bool) -> np.ndarray:
@@ -328,67 +328,54 @@ def _grid(plane_rows: pd.DataFrame, all_rows: pd.DataFrame, xc: str, yc: str,
     return xs, ys, np.ma.masked_invalid(z)
 
 
-def _band(curves: pd.DataFrame, xc: str, yc: str, log_y: bool
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """The bistable region between the lower and the upper fold curve: (y, x_low, x_high) on
-    a fine y grid over the y range both folds cover."""
-    sides = [curves[curves["fold"] == name].sort_values(yc) for name in ("lower", "upper")]
-    if any(len(g) < 2 for g in sides):
-        return None
-    lo = max(g[yc].min() for g in sides)
-    hi = min(g[yc].max() for g in sides)
-    if not lo < hi:
-        return None
-    y = np.geomspace(lo, hi, 400) if log_y else np.linspace(lo, hi, 400)
-    x1, x2 = (np.interp(y, g[yc].to_numpy(float), g[xc].to_numpy(float)) for g in sides)
-    return y, np.minimum(x1, x2), np.maximum(x1, x2)
-
-
-def _overlay(ax, curves: pd.DataFrame, fl: pd.DataFrame, xc: str, yc: str, log_y: bool,
-             legend: bool) -> None:
-    """The continued fold curves (white, outlined), the bistable region between them (red),
-    the cusp (star) and, on lines without a fold, the steepest change between grid points
-    (dotted)."""
+def _steepest_path(ax, fl: pd.DataFrame, xc: str, yc: str) -> None:
+    """On lines without folds, the steepest change between grid points (dotted, white with a
+    black outline so that it shows on every colour)."""
     from matplotlib import patheffects
 
-    outline = [patheffects.withStroke(linewidth=2.4, foreground="k")]
-    band = _band(curves, xc, yc, log_y)
-    if band is not None:
-        y, x1, x2 = band
-        ax.fill_betweenx(y, x1, x2, facecolor="tab:red", alpha=0.8, edgecolor="tab:red",
-                         linewidth=0.8, label="bistable" if legend else None, zorder=3)
-    labelled = False
-    for _, g in curves.groupby("fold", sort=False):
-        ax.plot(g[xc].to_numpy(float), g[yc].to_numpy(float), "w-", lw=1.0,
-                path_effects=outline, zorder=4,
-                label="fold (continued)" if legend and not labelled else None)
-        labelled = True
-    cusp = curves[curves["cusp"].astype(bool)]
-    if not cusp.empty:
-        ax.plot(cusp[xc].to_numpy(float)[:1], cusp[yc].to_numpy(float)[:1], "*", color="w",
-                mec="k", ms=9, zorder=5, label="cusp" if legend else None)
     steep = fl[fl.kind == "steepest_grid"].sort_values(yc)
     if not steep.empty:
-        ax.plot(steep[xc], steep[yc], color="w", ls=":", lw=1.5, path_effects=outline,
-                zorder=4, label="steepest change between grid points (no fold)"
-                if legend else None)
+        ax.plot(steep[xc], steep[yc], color="w", ls=":", lw=1.5, zorder=4,
+                path_effects=[patheffects.withStroke(linewidth=2.6, foreground="k")],
+                label="steepest change between grid points (no fold)")
+
+
+def _axes(ax, plane: Plane, xs: np.ndarray, ys: np.ndarray) -> None:
+    """Limits at the grid's cell edges, log axes where the registry says, the paper's kappa
+    ticks (21, 42, 84, 168, 336), coat areas with thousands separators."""
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+
+    qx, qy = parameter(plane.x), parameter(plane.y)
+    if qx.log:
+        ax.set_xscale("log")
+    if qy.log:
+        ax.set_yscale("log")
+    ax.set_xlim(_edges(xs, qx.log)[[0, -1]])
+    ax.set_ylim(_edges(ys, qy.log)[[0, -1]])
+    if plane.y == "kappa":
+        drawing.paper_ticks(ax, "y", drawing.ticks(*qy.paper_range))
+    ax.set_xlabel(qx.label + (" (sweep ←)" if plane.direction < 0 else " (sweep →)"))
+    ax.set_ylabel(qy.label)
+    if plane.x == "coat_area":
+        ax.xaxis.set_major_locator(MaxNLocator(4))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}"))
 
 
 def plot(data: FigureData):
-    from matplotlib.ticker import FuncFormatter, MaxNLocator
-
     table, folds, failed = data.table, data.extra["folds"], data.extra["failed"]
     curves = data.extra["foldcurves"]
-    fig, axes = drawing.figure(3, 3, (10.8, 9.4))
-    ps = planes()
-    for row, plane in enumerate(ps):
+    model = data.meta.get("config", {}).get("model", "published")
+    fig, axes = drawing.figure(3, 3, (10.8, 9.8))
+    for row, plane in enumerate(planes(model)):
         xc, yc = parameter(plane.x).column, parameter(plane.y).column
         rows = table[table.plane == plane.name]
         lost = failed[(failed.plane == plane.name) & (failed.point >= 0)]
         everything = pd.concat([rows[[xc, yc]], lost[[xc, yc]]]).astype(float)
         fl = folds[folds.plane == plane.name]
         cv = curves[curves.plane == plane.name]
-        for col, (quantity, label) in enumerate(QUANTITIES):
+        held = {k: getattr(plane.base, k) for k in NAMES if k not in (plane.x, plane.y)}
+        drawing.panel_title(axes[row, 0], drawing.fixed(held))
+        for col, quantity in enumerate(QUANTITIES):
             ax = axes[row, col]
             if everything.empty:
                 ax.set_axis_off()
@@ -398,20 +385,10 @@ def plot(data: FigureData):
             ax.set_facecolor("0.8")  # failed points show as grey cells
             mesh = ax.pcolormesh(_edges(xs, xlog), _edges(ys, ylog), z, cmap="viridis",
                                  shading="flat")
-            fig.colorbar(mesh, ax=ax, label=label, shrink=0.9)
-            _overlay(ax, cv, fl, xc, yc, parameter(plane.y).log, legend=True)
-            if xlog:
-                ax.set_xscale("log")
-            if ylog:
-                ax.set_yscale("log")
-            ax.set_xlim(_edges(xs, xlog)[[0, -1]])
-            ax.set_ylim(_edges(ys, ylog)[[0, -1]])
-            ax.set_xlabel(parameter(plane.x).label + (" (sweep ←)" if plane.direction < 0 else
-                                                      " (sweep →)"))
-            ax.set_ylabel(parameter(plane.y).label)
-            if plane.x == "coat_area":
-                ax.xaxis.set_major_locator(MaxNLocator(4))
-                ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}"))
+            fig.colorbar(mesh, ax=ax, label=drawing.label(quantity), shrink=0.9)
+            drawing.draw_folds(ax, cv, xc, yc, ylog)
+            _steepest_path(ax, fl, xc, yc)
+            _axes(ax, plane, xs, ys)
     # one legend for the figure, below the panels (every panel is covered by its colour map)
     seen: dict[str, object] = {}
     for ax in axes.flat:
@@ -419,12 +396,13 @@ def plot(data: FigureData):
             seen.setdefault(text, handle)
     if seen:
         fig.legend(list(seen.values()), list(seen), loc="outside lower center",
-                   ncol=len(seen), fontsize=7, facecolor="0.6", framealpha=0.7, frameon=True)
-    fig.suptitle("Each grid row is one warm-started sweep in the paper's direction "
-                 r"($\lambda_0$ decreasing; coat area increasing)." "\nWhite lines: the two "
-                 "folds by two-parameter continuation (red: bistable between them; star: the "
-                 "cusp); dotted: steepest change between grid points where the curves do not "
-                 "fold; grey: failed points.", fontsize=7)
+                   ncol=len(seen), facecolor="0.75", framealpha=1.0, frameon=True)
+    fig.suptitle(f"Fig 8 ({model} model): each grid row is one warm-started sweep in the "
+                 r"paper's direction ($\lambda_0$ decreasing, $a_\mathrm{coat}$ increasing)"
+                 "\nRed: bistable, between the two folds continued in two parameters (black "
+                 "lines; star: the cusp); dotted: steepest change where the lines do not "
+                 "fold; grey cells: failed points", fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

@@ -14,6 +14,7 @@ stable branch (:func:`replicate.membrane.natural_sweep`), flagged ``restarted``.
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from .. import drawing, membrane
 from ..membrane import natural_sweep
@@ -113,19 +114,17 @@ def plot(data: FigureData):
     for row, panel in enumerate(panels):
         coat = float(t.loc[t["panel"] == panel, parameter("coat_area").column].iloc[0])
         win = _window(t, panel)
-        for col, (y, ylabel) in enumerate((("length_nm", "tube length l (nm)"),
-                                           ("energy_pN_nm", "bending energy E (pN nm)"))):
+        for col, y in enumerate(("length_nm", "energy_pN_nm")):
             ax = axes[row, col]
-            drawn |= drawing.curve_panel(ax, t, panel, y, ylabel, log_x=True, markers=markers,
-                                        legend_loc=None)
-            ax.set_title(f"({chr(97 + 2 * row + col)}) coat {coat:,.0f} nm$^2$", loc="left",
-                         fontweight="bold")
+            drawn |= drawing.curve_panel(ax, t, panel, y, log_x=True, markers=markers,
+                                         legend_loc=None)
+            drawing.panel_title(ax, drawing.value("coat_area", coat))
             if win is not None:
                 _fold_inset(ax, t[t["panel"] == panel], x, y, win, markers)
     model = data.meta.get("conditions", {}).get("model", "")
-    fig.suptitle(f"Fig S1: kappa = 168 pN nm, D0 = 0.017 1/nm ({model} model): forward (^, "
-                 "lambda0 increasing) and backward (v, decreasing) natural sweeps\n"
-                 + drawing.stability_note([model]), fontsize=8)
+    fig.suptitle("Fig S1: " + drawing.fixed({"kappa": KAPPA, "d0": D0}, model)
+                 + r": forward (▲, $\lambda_0$ increasing) and backward (▼, decreasing) natural "
+                 "sweeps\n" + drawing.stability_note([model]), fontsize=8)
     # one legend for all panels (the same series and symbols), below them
     drawing.figure_legend(fig, drawn, *axes[0, 0].get_legend_handles_labels())
     return fig
@@ -145,8 +144,10 @@ def _fold_inset(ax, sub, x: str, y: str, win: tuple[float, float], markers: dict
         ins.set_ylim(ys.min() - 0.05 * np.ptp(ys), ys.max() + 0.05 * np.ptp(ys))
     for v in win:
         ins.axvline(v, color="0.6", lw=0.5, ls=":")
-    ins.tick_params(labelsize=5)
-    ins.set_title("fold pair (dotted)", fontsize=5, pad=1)
+    ins.tick_params(labelsize=drawing.MIN_FONT_PT)
+    ins.xaxis.set_major_locator(MaxNLocator(3))
+    ins.yaxis.set_major_locator(MaxNLocator(4))
+    ins.set_title("fold pair (dotted)", fontsize=drawing.MIN_FONT_PT, pad=1)
 
 
 SPEC = FigureSpec(

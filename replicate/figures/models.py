@@ -99,59 +99,75 @@ def compute(cfg: RunConfig) -> FigureData:
     return FigureData(table, meta)
 
 
-def plot(data: FigureData):
-    t = data.table
-    fig, axes = drawing.figure(2, 3, (11.0, 7.4))
-    lt = r"$\tilde\lambda_0 = \lambda_0 R_0^2/\kappa$"
-    drawing.curve_panel(axes[0, 0], t, "abc", "length_nm", "tube length l (nm)", log_x=True,
-                       x="lambda_tilde", xlabel=lt)
-    drawing.curve_panel(axes[0, 1], t, "abc", "energy_over_kappa", r"$E/\kappa$", log_x=True,
-                       x="lambda_tilde", xlabel=lt, legend_loc=None)
-    ax = axes[0, 2]
+def _first_variation_panel(ax, t, tol: float) -> None:
+    """The relative first variation of the energy along each model's lambda0 curve against
+    the tip height (single-valued through the folds, and smooth through the published
+    model's steep transition, where against lambda_tilde it is a spike); the band below the
+    solver tolerance is zero to the solver's accuracy."""
     sub = t[(t["panel"] == "abc") & t["first_variation_max_relative"].notna()]
     for i, (model, g) in enumerate(sub.groupby("series", sort=False)):
         c = g[g["kind"] == "curve"].sort_values("length_nm")
         s = g[g["kind"] == "sweep"]
-        ax.plot(c["lambda_tilde"], c["first_variation_max_relative"].astype(float), color=f"C{i}",
+        ax.plot(c["length_nm"], c["first_variation_max_relative"].astype(float), color=f"C{i}",
                 label=model)
-        ax.plot(s["lambda_tilde"], s["first_variation_max_relative"].astype(float), "v",
-                ms=3, color=f"C{i}")
-    ax.set_xscale("log")
+        ax.plot(s["length_nm"], s["first_variation_max_relative"].astype(float), "v", ms=3,
+                color=f"C{i}")
     ax.set_yscale("log")
-    ax.set_xlabel(lt)
-    ax.set_ylabel("first variation, max relative over bumps")
-    ax.legend(title="0: equilibrium of the energy", title_fontsize=6)
-    drawing.curve_panel(axes[1, 0], t, "d", "length_nm", "tube length l (nm)", log_x=True)
-    axes[1, 0].axvspan(*PAPER_BRACKET, color="0.9", zorder=0)
-    axes[1, 0].set_title("(d) kappa = 168 pN nm (grey: paper's bracket)", loc="left",
-                         fontweight="bold")
-    drawing.curve_panel(axes[1, 1], t, "e", "length_nm", "tube length l (nm)", log_x=True)
-    axes[1, 1].set_title("(e) lambda0 = 0.01 pN/nm", loc="left", fontweight="bold")
-    ax = axes[1, 2]
+    low = min(ax.get_ylim()[0], 0.3 * tol)
+    ax.axhspan(low, tol, color="0.9", zorder=0,
+               label=f"below the solver tolerance {tol:g}: zero to its accuracy")
+    ax.set_ylim(low, None)
+    ax.set_xlabel(drawing.label("length_nm"))
+    ax.set_ylabel("first variation of the energy (relative)")
+    ax.legend(title="0 for an equilibrium of the energy")
+    drawing.panel_title(ax, "first variation along (a)")
+
+
+def _readings(ax, models: dict) -> None:
+    """The transitions each model's curves show, as text."""
     ax.axis("off")
     lines = []
-    for model, m in data.meta.get("models", {}).items():
-        lines.append(f"{model} (f_L = {m['f_L']:g})")
-        for key, name, unit in (("transition_lambda0_at_kappa_168", "lambda0 @ kappa 168",
-                                 "pN/nm"),
-                                ("transition_kappa_at_lambda0_0.01", "kappa @ lambda0 0.01",
-                                 "pN nm")):
+    for model, m in models.items():
+        lines.append(f"{model} ($f_L$ = {m['f_L']:g})")
+        for key, name, unit in (("transition_lambda0_at_kappa_168",
+                                 r"$\lambda_0$ at $\kappa$ = 168", "pN/nm"),
+                                ("transition_kappa_at_lambda0_0.01",
+                                 r"$\kappa$ at $\lambda_0$ = 0.01", "pN nm")):
             r = m[key]
             if r is None:
-                lines.append(f"  {name}: none")
+                lines.append(f"    {name}: none")
             elif r["kind"] == "fold":
                 lo, hi = r["bistable"]
-                lines.append(f"  {name}: folds {lo:.5g}-{hi:.5g} {unit}")
+                lines.append(f"    {name}: folds {lo:.5g}-{hi:.5g} {unit}")
             else:
-                lines.append(f"  {name}: no fold, steepest {r['value']:.4g} {unit}")
+                lines.append(f"    {name}: no fold, steepest at {r['value']:.4g} {unit}")
         fvm = m["first_variation_max_relative"]
-        lines.append(f"  first variation {fvm['min']:.1e} .. {fvm['max']:.1e}")
-    ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=7,
+        lines.append(f"    first variation {fvm['min']:.1e} ... {fvm['max']:.1e}")
+    ax.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=8, linespacing=1.5,
             transform=ax.transAxes)
-    ax.set_title("(f) readings", loc="left", fontweight="bold")
-    fig.suptitle("Model variants at coat 37,700 nm$^2$, D0 = 0.015 1/nm: published (f_L = 1/2) "
-                 "vs variational (f_L = 1); points: decreasing-lambda0 (v) / increasing-kappa "
-                 "(^) sweeps\n" + drawing.stability_note(MODELS), fontsize=8)
+    drawing.panel_title(ax, "readings")
+
+
+def plot(data: FigureData):
+    t = data.table
+    fig, axes = drawing.figure(2, 3, (11.0, 7.6))
+    drawing.curve_panel(axes[0, 0], t, "abc", "length_nm", log_x=True, x="lambda_tilde")
+    drawing.curve_panel(axes[0, 1], t, "abc", "energy_over_kappa", log_x=True, x="lambda_tilde",
+                        legend_loc=None)
+    for ax in axes[0, :2]:
+        drawing.panel_title(ax, drawing.value("kappa", KAPPA) + ", both models")
+    _first_variation_panel(axes[0, 2], t, data.meta.get("config", {}).get("solver", {}).get(
+        "tol", 1e-4))
+    drawing.curve_panel(axes[1, 0], t, "d", "length_nm", log_x=True)
+    axes[1, 0].axvspan(*PAPER_BRACKET, color="0.9", zorder=0)
+    drawing.panel_title(axes[1, 0], drawing.value("kappa", KAPPA) + " (grey: paper's bracket)")
+    drawing.curve_panel(axes[1, 1], t, "e", "length_nm", log_x=True)
+    drawing.panel_title(axes[1, 1], drawing.value("lambda0", LAMBDA0))
+    _readings(axes[1, 2], data.meta.get("models", {}))
+    fig.suptitle("Model variants at " + drawing.fixed({"coat_area": COAT, "d0": D0})
+                 + ": published ($f_L$ = 1/2) and variational ($f_L$ = 1); points: "
+                 r"decreasing-$\lambda_0$ (▼) / increasing-$\kappa$ (▲) sweeps"
+                 "\n" + drawing.stability_note(MODELS), fontsize=8)
     drawing.place_legends(fig, shared=[axes[0, :2]])  # (a, b): one legend
     return fig
 

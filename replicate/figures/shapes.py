@@ -60,30 +60,34 @@ def shape_grid(cfg: RunConfig, base: Params, param: str, curves: Sequence[float]
     return shape_df, pd.DataFrame(rows)
 
 
-def plot_shape_grid(data: FigureData, param: str) -> object:
-    """The six shape panels (2 x 3), one curve per value of ``param``."""
-    shapes, summary = data.table, data.extra["summary"]
+def plot_shape_grid(data: FigureData, param: str, figure: str) -> object:
+    """The six shape panels (2 x 3), one curve per value of ``param``; the title (after
+    ``figure``, ``Fig 3``) says what is fixed (the other parameters, the model) and how the
+    states were reached."""
+    shapes, summary, meta = data.table, data.extra["summary"], data.meta
     q = parameter(param)
-    top = max(150.0, 1.05 * float(shapes["z_nm"].max()))
-    fig, axes = drawing.figure(2, 3, (10.5, 7.4))
-    title = f"{q.symbol} ({q.unit})"
+    top = max(150.0, 1.12 * float(shapes["z_nm"].max()))
+    fig, axes = drawing.figure(2, 3, (11.0, 7.8))
     for ax, (panel, d0, coat) in zip(axes.flat, SHAPE_PANELS, strict=True):
         sub = shapes[shapes["panel"] == panel]
         mine = summary[summary["panel"] == panel]
         ok = mine[mine["converged"]].set_index(q.column)
-        curves = [(f"{v:g}: l = {ok.at[v, 'length_nm']:.0f} nm"
+        curves = [(f"{v:g}: {ok.at[v, 'length_nm']:.0f} nm"
                    + (" *" if bool(ok.at[v, "overhang"]) else ""), g)
                   for v, g in sub.groupby(q.column, sort=True)]
-        drawing.shape_panel(ax, curves, float(data.meta["domain_radius_nm"]), top,
-                           legend_title=title)
+        drawing.shape_panel(ax, curves, float(meta["domain_radius_nm"]), top,
+                            legend_title=f"{q.label}: $l$")
         missing = mine[~mine["converged"]]
         note = "" if missing.empty else f"\n(no state: {', '.join(map(str, missing[q.column]))})"
-        ax.set_title(f"({panel}) D0 = {d0:.3f} 1/nm, coat = {coat:,.0f} nm$^2$" + note,
-                     loc="left", fontweight="bold")
-    fig.suptitle(("lambda0: the boundary tension. " if param == "lambda0" else "")
-                 + "* overhang: the meridian turns back (some r at several heights z), the "
-                 "paper's criterion for a tube", fontsize=8)
-    drawing.place_legends(fig, outside=False)
+        drawing.panel_title(ax, drawing.fixed({"d0": d0, "coat_area": coat}) + note)
+    held = {k: meta[parameter(k).column] for k in NAMES if parameter(k).column in meta}
+    sweep = meta.get("sweep", {})
+    fig.suptitle(f"{figure}: shapes at " + drawing.fixed(held, meta.get("config", {}).get(
+        "model")) + f"; each panel one {sweep.get('direction', '')}-{q.tex} sweep; insets: the "
+        f"whole domain, $|r| \\leq$ {float(meta['domain_radius_nm']):.0f} nm (dashed: the view)"
+        "\n* overhang: the meridian turns back (some $r$ at several heights $z$), the paper's "
+        "criterion for a tube", fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 
@@ -114,7 +118,7 @@ def shape_figure(name: str, alias: str, param: str, fixed: dict[str, float],
         return FigureData(shapes, meta, {"summary": table})
 
     def plot(data: FigureData):
-        return plot_shape_grid(data, param)
+        return plot_shape_grid(data, param, title.split(":")[0])
 
     return FigureSpec(name=name, alias=alias, summary=summary, compute=compute, plot=plot,
                       accuracy=accuracy, title=title)
