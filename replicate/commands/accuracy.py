@@ -31,8 +31,6 @@ STATES: dict[str, Params] = {
     "tube": Params(kappa=42.0, lambda0=0.002),
 }
 QUANTITIES = ("length_nm", "radius_nm", "energy_pN_nm")
-QUANTITY_LABELS = {"length_nm": "length l (nm)", "radius_nm": "radius (nm)",
-                   "energy_pN_nm": "energy E (pN nm)"}
 TOLS = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7)
 MESHES = (250, 400, 1000, 4000, 10000)  # 400: the default n_initial
 QUICK_TOLS = (1e-2, 1e-3, 1e-4)
@@ -213,19 +211,24 @@ def verification_cost(repeat: int = 5) -> dict[str, float]:
 # ---------------------------------------------------------------- plot
 
 MESH_COLORS = {250: "tab:blue", 400: "k", 1000: "tab:orange", 4000: "tab:green", 10000: "tab:red"}
+#: The marker of each solver tolerance: every point of the figure says its tolerance.
+TOL_MARKERS = {1e-2: "o", 1e-3: "s", 1e-4: "^", 1e-5: "D", 1e-6: "v", 1e-7: "*"}
 
 
 def plot(data: FigureData):
     """Error against the final mesh size (nodes), log-log: rows = states, columns =
-    quantities, a line per initial mesh. The cost axis is the node count, not the run time,
-    so that the figure is the same on every run (the run times are in the run record,
-    ``data/accuracy.run.json``)."""
+    quantities, a line per initial mesh (colour) through its tolerances (marker). The cost axis
+    is the node count, not the run time, so that the figure is the same on every run (the run
+    times are in the run record, ``data/accuracy.run.json``)."""
+    from matplotlib.lines import Line2D
+
     from .. import drawing
 
     table = data.table
     states = list(dict.fromkeys(table["state"]))
-    fig, axes = drawing.figure(len(states), len(QUANTITIES), (3.3 * len(QUANTITIES),
-                                                            2.6 * len(states)))
+    fig, axes = drawing.figure(len(states), len(QUANTITIES), (3.4 * len(QUANTITIES),
+                                                            2.7 * len(states) + 0.6))
+    meshes, tols = set(), set()
     for i, st in enumerate(states):
         sub = table[(table["state"] == st) & (table["converged"])]
         for j, q in enumerate(QUANTITIES):
@@ -233,22 +236,27 @@ def plot(data: FigureData):
             for n, g in sub.groupby("n_initial"):
                 g = g.sort_values("tol")
                 err = np.maximum(g[f"relerr_{q}"].astype(float), 1e-16)
-                ax.loglog(g["nodes"].astype(float), err, "o-", ms=3,
-                          color=MESH_COLORS.get(int(n)), label=f"{int(n)} nodes")
-                for t, e, tol in zip(g["nodes"], err, g["tol"], strict=True):
-                    if tol in (1e-3, 1e-4):
-                        ax.annotate(f"{tol:g}", (float(t), float(e)), fontsize=5,
-                                    textcoords="offset points", xytext=(3, 2))
+                nodes = g["nodes"].astype(float)
+                ax.loglog(nodes, err, "-", lw=0.9, color=MESH_COLORS.get(int(n)))
+                for tol, x, e in zip(g["tol"], nodes, err, strict=True):
+                    ax.plot(x, e, TOL_MARKERS.get(float(tol), "."), ms=4, mfc="none",
+                            color=MESH_COLORS.get(int(n)))
+                    tols.add(float(tol))
+                meshes.add(int(n))
             spread = float(table.loc[table["state"] == st, f"ref_spread_{q}"].iloc[0])
             if spread > 0:
                 ax.axhline(spread, color="0.6", lw=0.8, ls=":")
-            ax.set_title(f"{st}: {QUANTITY_LABELS[q]}", fontsize=8)
-            ax.set_xlabel("final mesh (nodes)")
+            drawing.panel_title(ax, f"{st}: {drawing.label(q)}", fontsize=8)
+            ax.set_xlabel(drawing.label("nodes"))
             ax.set_ylabel("relative error")
-    handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=len(labels),
-               title="initial mesh (point labels: solver tol; dotted: spread of the reference "
-                     "solutions)")
+    handles = [Line2D([], [], color=MESH_COLORS.get(n), lw=0.9) for n in sorted(meshes)]
+    labels = [f"{n} initial nodes" for n in sorted(meshes)]
+    handles += [Line2D([], [], color="0.3", ls="none", marker=TOL_MARKERS.get(t, "."),
+                       mfc="none") for t in sorted(tols, reverse=True)]
+    labels += [f"tol {t:g}" for t in sorted(tols, reverse=True)]
+    fig.legend(handles, labels, loc="outside lower center", ncols=(len(labels) + 1) // 2)
+    fig.suptitle(f"Relative error against a reference at tol {REF_TOL:g} (dotted: the spread "
+                 "of the reference solutions)", fontsize=8)
     return fig
 
 

@@ -28,9 +28,10 @@ Where AUTO-07p or gfortran is missing the command says so in one line and exits 
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
-from .. import drawing
+from .. import drawing, markdown
 from ..autocheck import CASES, LAMBDA_RANGE, Case, CrossCheck, auto_unavailable, cross_check
 from ..model import Params
 from ..parameters import parameter, value_range
@@ -94,40 +95,80 @@ def compute(cfg: RunConfig) -> FigureData:
                           "rel_diff": list(check.rel_diff), "text": check.summary(times=False)})
     df = pd.DataFrame(table)
     result = {"rtol": RTOL, "agree": all(s["agrees"] for s in summaries), "cases": summaries,
-              "table": table_text(df)}
+              "table": table_markdown(df)}
     return FigureData(df, {"solver": cfg.settings.as_dict(), "result": result})
 
 
-def table_text(df: pd.DataFrame) -> str:
-    """The comparison as fixed-width text (one line per fold; no run times, so that the text
-    and the figure are the same on every run)."""
-    lines = ["lambda0 in pN/nm, tip height l in nm",
-             f"{'case':<22} {'fold':>4} {'project lambda0':>16} {'AUTO lambda0':>14} "
-             f"{'rel diff':>9} {'l project':>10} {'l AUTO':>9}"]
+def table_markdown(df: pd.DataFrame) -> str:
+    """The comparison as a Markdown table, one row per fold (no run times, so that it is the
+    same on every run): the README's docs quote it, ``--json`` and the final lines print it."""
+    rows = []
     for _, r in df.iterrows():
         if r["fold"] == "none":
-            nums = (f"{'no fold':>16} {'no LP' if r['auto_limit_points'] == 0 else 'LP!':>14} "
-                    f"{'':>9} {'':>10} {'':>9}")
+            auto = "none" if int(r["auto_limit_points"]) == 0 else \
+                f"{int(r['auto_limit_points'])} (project: none)"
+            rows.append([r["case"], r["model"], "none", "no fold", f"no limit point ({auto})",
+                         "", "", ""])
         else:
-            nums = (f"{r['project_lambda0_pN_per_nm']:>16.9f} {r['auto_lambda0_pN_per_nm']:>14.9f} "
-                    f"{r['rel_diff']:>9.1e} {r['project_length_nm']:>10.3f} "
-                    f"{r['auto_length_nm']:>9.3f}")
-        lines.append(f"{r['case']:<22} {r['fold']:>4} {nums}")
-    return "\n".join(lines)
+            rows.append([r["case"], r["model"], r["fold"], f"{r['project_lambda0_pN_per_nm']:.9f}",
+                         f"{r['auto_lambda0_pN_per_nm']:.9f}", f"{r['rel_diff']:.1e}",
+                         f"{r['project_length_nm']:.3f}", f"{r['auto_length_nm']:.3f}"])
+    return "\n".join(markdown.table(
+        ["case", "model", "fold", "project lambda0 (pN/nm)", "AUTO-07p lambda0 (pN/nm)",
+         "relative difference", "project l (nm)", "AUTO-07p l (nm)"], rows))
+
+
+def _case_text(row) -> str:
+    """A case for a figure: its model, kappa and D0 in mathtext."""
+    return (f"{row['model']}, " + drawing.value("kappa", float(row["kappa_pN_nm"])) + ", "
+            + drawing.value("d0", float(row["d0_per_nm"])))
 
 
 def plot(data: FigureData):
-    """The comparison as a table figure."""
+    """(a) lambda0 and tip height of every fold, the project's and AUTO-07p's limit points;
+    (b) their relative difference in lambda0 against the agreement asked for."""
+    from matplotlib.lines import Line2D
+
     df = data.table
-    fig, axes = drawing.figure(1, 1, (6.5, 0.4 + 0.15 * (len(df) + 2)))
-    ax = axes[0, 0]
-    ax.axis("off")
-    ax.set_title("", loc="left")
+    rtol = data.meta["result"]["rtol"]
+    fig, axes = drawing.figure(1, 2, (9.6, 3.8))
+    ax, diff = axes[0]
+    folds = df[df["fold"] != "none"]
+    names = []
+    for i, (case, g) in enumerate(folds.groupby("case", sort=False)):
+        c = f"C{i}"
+        ax.plot(g["project_length_nm"], g["project_lambda0_pN_per_nm"], "o", color=c, ms=8,
+                mfc="none", label=_case_text(g.iloc[0]))
+        ax.plot(g["auto_length_nm"], g["auto_lambda0_pN_per_nm"], "x", color=c, ms=6)
+        names += [(f"fold {r['fold']}", abs(float(r["rel_diff"])), c) for _, r in g.iterrows()]
+    handles, labels = ax.get_legend_handles_labels()
+    handles += [Line2D([], [], color="k", ls="none", marker="o", mfc="none", ms=8),
+                Line2D([], [], color="k", ls="none", marker="x", ms=6)]
+    labels += ["the project's fold", "AUTO-07p's limit point"]
+    ax.legend(handles, labels, loc="upper left")
+    ax.set(xlabel=drawing.label("tip_height") + " at the fold", ylabel=drawing.label("lambda0"))
+    drawing.panel_title(ax, "folds in $\\lambda_0$")
+    none = df[df["fold"] == "none"]
+    if not none.empty:
+        ax.text(0.98, 0.02, "\n".join(
+            _case_text(r) + ": no fold, "
+            + ("no limit point" if int(r["auto_limit_points"]) == 0 else "AUTO finds one")
+            for _, r in none.iterrows()), transform=ax.transAxes, ha="right", va="bottom",
+            fontsize=7)
+    x = np.arange(len(names))
+    diff.bar(x, [n[1] for n in names], color=[n[2] for n in names], width=0.6)
+    diff.axhline(rtol, color="k", ls="--", lw=0.8, label=f"agreement asked for: {rtol:g}")
+    diff.set_yscale("log")
+    diff.set_ylim(min([n[1] for n in names] + [rtol]) / 10, rtol * 10)
+    diff.set_xticks(x, [n[0] for n in names])
+    diff.set_ylabel(r"$|\lambda_0^\mathrm{project}/\lambda_0^\mathrm{AUTO} - 1|$")
+    diff.legend(loc="upper right")
+    drawing.panel_title(diff, "relative difference")
     ok = data.meta["result"]["agree"]
-    verdict = (f"AUTO-07p vs replicate: {'agree' if ok else 'DISAGREE'} to "
-               f"{data.meta['result']['rtol']:g} (relative lambda0 at every fold)")
-    ax.text(0.0, 1.0, f"{verdict}\n\n{table_text(df)}", family="monospace", fontsize=6.5,
-            va="top", transform=ax.transAxes)
+    fig.suptitle(f"The project's folds against AUTO-07p's limit points: "
+                 f"{'all agree' if ok else 'DISAGREE'} to {rtol:g} (table: docs/accuracy.md)",
+                 fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

@@ -19,7 +19,6 @@ between them shaded and the cusp marked, and the tip height along each fold.
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from .. import drawing
 from ..foldcurve import fold_curve
@@ -50,32 +49,33 @@ def compute(cfg: RunConfig) -> FigureData:
     return FigureData(fc.table, meta)
 
 
+
 def plot(data: FigureData):
-    """(a) the fold curves in the (p1, p2) plane, bistable region shaded, cusp marked;
-    (b) the tip height along each fold against p2."""
-    df, r = data.table, data.meta["result"]
+    """(a) the fold curves in the (p1, p2) plane, bistable region between them, cusp marked;
+    (b) the tip height along each fold against p2. The title says what is held fixed (so a
+    cusp can be compared with Fig 8's: lambda0 enters only as lambda0 R0^2 / kappa)."""
+    df, r, p = data.table, data.meta["result"], data.meta["parameters"]
     q1, q2 = parameter(r["p1"]), parameter(r["p2"])
-    fig, axes = drawing.figure(1, 2, (7.0, 3.0))
+    fig, axes = drawing.figure(1, 2, (8.4, 3.6))
     plane, height = axes[0, 0], axes[0, 1]
     if df.empty:
         for ax in (plane, height):
             ax.text(0.5, 0.5, "no fold in this range", transform=ax.transAxes, ha="center")
     folds = sorted(dict.fromkeys(df["fold"]), key=lambda n: (n != "lower", n != "upper", n)) \
         if not df.empty else []
-    for i, name in enumerate(folds):
-        g = df[df["fold"] == name]
-        x, y = g[q1.column].to_numpy(float), g[q2.column].to_numpy(float)
-        plane.plot(x, y, "-", color=f"C{i}", lw=1.3, label=f"{name} fold")
-        height.plot(y, g["length_nm"], "-", color=f"C{i}", lw=1.3, label=f"{name} fold")
-    pair = [n for n in ("lower", "upper") if n in folds] if len(folds) != 2 else folds
-    if len(pair) == 2:
-        _shade(plane, df, pair, q1.column, q2.column, q2.log)
+    colors = {name: f"C{i}" for i, name in enumerate(folds)}
     cusp = df[df["cusp"]] if not df.empty else df
+    cusp_text = "" if cusp.empty else drawing.value(r["p2"], float(cusp[q2.column].iloc[0]))
+    if folds:
+        drawing.draw_folds(plane, df, q1.column, q2.column, q2.log, colors=colors,
+                           cusp_label=f"cusp, {cusp_text}")
+    for name in folds:
+        g = df[df["fold"] == name]
+        height.plot(g[q2.column], g["length_nm"], "-", color=colors[name], lw=1.3,
+                    label=f"{name} fold")
     if not cusp.empty:
-        plane.plot(cusp[q1.column], cusp[q2.column], "*", color="k", ms=9, zorder=5,
-                   label=f"cusp {q2.symbol} = {cusp[q2.column].iloc[0]:.6g} {q2.unit}")
-        height.plot(cusp[q2.column], cusp["length_nm"], "*", color="k", ms=9, zorder=5,
-                    label="cusp")
+        height.plot(cusp[q2.column], cusp["length_nm"], "*", color="w", mec="k", ms=10,
+                    zorder=5, label="cusp")
     p1_lo, p1_hi = _zoom(df[q1.column].to_numpy(float), r["p1_range"], q1.log)
     p2_lo, p2_hi = r["p2_range"]
     plane.set_xlim(p1_lo, p1_hi)
@@ -87,26 +87,37 @@ def plot(data: FigureData):
     plane.set_xlabel(q1.label)
     plane.set_ylabel(q2.label)
     height.set_xlabel(q2.label)
-    height.set_ylabel("tip height l at the fold (nm)")
+    height.set_ylabel(drawing.label("tip_height") + " at the fold")
     if folds:
-        plane.legend(fontsize=6)
-        height.legend(fontsize=6)
-    plane.set_title(f"{r['model']}", loc="right", fontsize=7)
+        plane.legend()
+        height.legend()
+    drawing.panel_title(plane, f"folds in {q1.tex}")
+    drawing.panel_title(height, "tip height along the folds")
+    held = {k: p[k] for k in NAMES if k not in (r["p1"], r["p2"])}
+    note = ""
+    if "lambda0" in (r["p1"], r["p2"]) and "kappa" in held:
+        note = (r"; $\lambda_0$ enters as $\lambda_0 R_0^2/\kappa$: at $\kappa$ = 42 pN nm "
+                r"(Fig 8 g-i) the same folds lie at $\lambda_0 \times$ "
+                f"{42 / held['kappa']:.3g}")
+    fig.suptitle("Fold curves: " + drawing.fixed(held, r["model"]) + note, fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 
 def _scale(ax, which: str, q: Parameter, lo: float, hi: float) -> None:
     """Axis ``which`` (x or y) over [lo, hi] of parameter ``q``: linear, or logarithmic where
-    the registry says so, with plain-number doubling ticks (21, 42, ... pN nm) when it spans
-    the paper's range and that is short (< 50x)."""
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    the registry says so, with plain-number ticks: doubling ones (21, 42, ... pN nm) when it
+    spans the paper's range and that is short (< 50x), else at 1, 2, 3, 4, 5, 6, 8 per decade."""
+    from matplotlib.ticker import LogLocator
 
     getattr(ax, f"set_{which}scale")("log" if q.log else "linear")
-    axis = getattr(ax, f"{which}axis")
-    if q.log and (lo, hi) == tuple(q.paper_range) and hi / lo < 50:
-        axis.set_major_formatter(ScalarFormatter())
-        axis.set_minor_formatter(NullFormatter())
-        axis.set_ticks([t for t in drawing.ticks(lo, hi) if lo <= t <= hi])
+    if not q.log:
+        return
+    if (lo, hi) == tuple(q.paper_range) and hi / lo < 50:
+        drawing.paper_ticks(ax, which, [t for t in drawing.ticks(lo, hi) if lo <= t <= hi])
+    else:
+        ticks = LogLocator(subs=(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)).tick_values(lo, hi)
+        drawing.paper_ticks(ax, which, [float(f"{t:.3g}") for t in ticks if lo <= t <= hi])
 
 
 def _zoom(x: np.ndarray, box: list[float], log: bool, pad: float = 0.08) -> tuple[float, float]:
@@ -121,16 +132,6 @@ def _zoom(x: np.ndarray, box: list[float], log: bool, pad: float = 0.08) -> tupl
     return max(box[0], float(g(lo - pad * span))), min(box[1], float(g(hi + pad * span)))
 
 
-def _shade(ax, df: pd.DataFrame, pair: list[str], x: str, y: str, log: bool) -> None:
-    """Fill the region between two folds (p1 between them at each p2 both reach)."""
-    parts = [df[df["fold"] == name].sort_values(y) for name in pair]
-    lo = max(p[y].min() for p in parts)
-    hi = min(p[y].max() for p in parts)
-    if not lo < hi:
-        return
-    grid = np.geomspace(lo, hi, 300) if log else np.linspace(lo, hi, 300)
-    xa, xb = (np.interp(grid, p[y].to_numpy(float), p[x].to_numpy(float)) for p in parts)
-    ax.fill_betweenx(grid, xa, xb, color="C2", alpha=0.35, lw=0, label="bistable")
 
 
 def report(record: dict) -> str:

@@ -19,6 +19,7 @@ import pandas as pd
 from .. import progress
 from ..membrane import equilibrium
 from ..model import ParameterError, Params
+from ..parameters import label
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..solver import OPTIONAL_DERIVED, Solution, SolveError, SolverSettings, verify
 from ..studies import INDEPENDENCE_STATES
@@ -172,10 +173,29 @@ def _status(row: pd.Series) -> str:
     return str(row["status"])
 
 
+def _row_label(group: str) -> str:
+    """A row of the map: the varied quantity's symbol and unit from the registry."""
+    if group == "corner":
+        return "corners"
+    try:
+        return label(group)
+    except KeyError:
+        return group
+
+
+def _case_text(group: str, case: str) -> str:
+    """A cell's value: a corner's name, or the varied value (thousands separated for areas)."""
+    if group == "corner":
+        return case.replace("paper ", "paper\n") if len(case) > 16 else case
+    v = float(case)
+    return f"{v:,.0f}" if group in ("coat_area", "domain_area") and v >= 1000 else case
+
+
 def plot(data: FigureData):
     """The map: a row per varied parameter (corners last), a cell per case, coloured by status,
-    labelled with the mesh size of the solution (run times are in the run record,
-    ``data/stress.run.json``: the figure is the same on every run)."""
+    labelled with its value and the mesh size of the solution (run times are in the run
+    record, ``data/stress.run.json``: the figure is the same on every run); the legend lists
+    the statuses that occur."""
     from matplotlib.patches import Patch
 
     from .. import drawing
@@ -183,26 +203,32 @@ def plot(data: FigureData):
     table = data.table
     groups = list(dict.fromkeys(table["group"]))
     width = max(int((table["group"] == g).sum()) for g in groups)
-    fig, axes = drawing.figure(1, 1, (1.25 * width + 1.8, 0.55 * len(groups) + 1.2))
+    fig, axes = drawing.figure(1, 1, (1.25 * width + 2.4, 0.62 * len(groups) + 1.4))
     ax = axes[0, 0]
+    seen: set[str] = set()
     for i, g in enumerate(groups):
         sub = table[table["group"] == g].reset_index(drop=True)
         for j, row in sub.iterrows():
             st = _status(row)
+            seen.add(st)
             ax.add_patch(plt_rect(j, i, STATUS_COLOR[st]))
-            label = row["case"] if g == "corner" else str(row["case"])
-            extra = f"{int(row['nodes'])} nodes" if pd.notna(row["nodes"]) else ""
-            ax.text(j + 0.5, i + 0.62, label, ha="center", va="center", fontsize=5.5)
-            ax.text(j + 0.5, i + 0.3, extra, ha="center", va="center", fontsize=5.5)
+            extra = f"{int(row['nodes'])} nodes" if pd.notna(row["nodes"]) else st
+            ax.text(j + 0.5, i + 0.36, _case_text(g, str(row["case"])), ha="center",
+                    va="center", fontsize=7, linespacing=0.95)
+            ax.text(j + 0.5, i + 0.74, extra, ha="center", va="center", fontsize=7,
+                    color="0.25")
     ax.set_xlim(0, width)
     ax.set_ylim(len(groups), 0)
-    ax.set_yticks([i + 0.5 for i in range(len(groups))], groups)
+    ax.set_yticks([i + 0.5 for i in range(len(groups))], [_row_label(g) for g in groups])
     ax.set_xticks([])
     ax.set_aspect("auto")
-    ax.legend(handles=[Patch(color=c, label=k) for k, c in STATUS_COLOR.items()],
-              loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=5, fontsize=6)
-    ax.set_title("(a) stress map: cold solves, one parameter varied from the base state "
-                 "(kappa 42, lambda0 0.01, D0 0.015, coat 37,700)", loc="left", fontsize=7)
+    ax.spines[["left", "bottom"]].set_visible(False)
+    ax.tick_params(axis="y", length=0)
+    fig.legend(handles=[Patch(color=c, alpha=0.75, label=k) for k, c in STATUS_COLOR.items()
+                        if k in seen], loc="outside lower center", ncols=len(STATUS_COLOR))
+    base = drawing.fixed({k: getattr(BASE, k) for k in ("kappa", "lambda0", "d0",
+                                                        "coat_area")}, BASE.model)
+    drawing.panel_title(ax, "cold solves, one quantity varied from " + base, fontsize=8)
     return fig
 
 

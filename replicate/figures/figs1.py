@@ -14,7 +14,6 @@ stable branch (:func:`replicate.membrane.natural_sweep`), flagged ``restarted``.
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.ticker import MaxNLocator
 
 from .. import drawing, membrane
 from ..membrane import natural_sweep
@@ -132,6 +131,8 @@ def plot(data: FigureData):
 
 def _fold_inset(ax, sub, x: str, y: str, win: tuple[float, float], markers: dict) -> None:
     """A zoom on the fold pair (dotted), placed where it covers no data of ``ax``."""
+    from matplotlib.ticker import MaxNLocator
+
     ins = ax.inset_axes(drawing.free_box(ax, INSET_SIZE, INSET_CORNERS))
     ins.set_zorder(10)  # above the main panel's markers
     for i, (_, g) in enumerate(sub.groupby("series", sort=False)):
