@@ -162,7 +162,7 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     Quantity("sqrt_coat_area_times_d0", "", r"$\sqrt{a_\mathrm{coat}}\,D_0$"),
     Quantity("density_per_nm", "", "$p(l)$", "1/nm"),
     Quantity("tube_probability", "tube-side probability", r"$P(l > l_\mathrm{saddle})$"),
-    Quantity("pole_offset", "pole radius", "$r_\mathrm{pole}/R_0$"),
+    Quantity("pole_offset", "pole radius", r"$r_\mathrm{pole}/R_0$"),
     Quantity("domain_area", "domain area", "$A$", "nm^2"),
     Quantity("sharpness", "coat-edge sharpness", "$g$"),
     Quantity("nodes", "final mesh", "", "nodes"),

@@ -38,21 +38,24 @@ def compute(cfg: RunConfig) -> FigureData:
         f"({an.branch.stop_reason}; range {lo:g}..{hi:g} {unit})")
     if why and not cfg.options.get("allow_partial"):
         raise FigureError(f"{why}; --allow-partial keeps the partial curve")
+    # --json prints ``result``: what the curve does; the curve itself, every traced point with
+    # its stability, is the table (``curve_csv``, relative to --out)
     meta = {"parameters": base.as_dict(), "range": [lo, hi], "solver": cfg.settings.as_dict(),
             "result": {**summary, "model": base.model, "stopped_at": stopped,
-                       "reason": an.branch.stop_reason if why else ""},
+                       "reason": an.branch.stop_reason if why else "",
+                       "curve_csv": f"data/continue_{param}.csv"},
             "warnings": [why] if why else []}
     return FigureData(curve_table(an), meta)
 
 
 def plot(data: FigureData):
-    """Length and E/kappa against the parameter: stable solid, unstable dashed, folds marked."""
-    df, result = data.table, data.meta["result"]
+    """Length and E/kappa against the parameter: stable solid, unstable dashed, folds marked;
+    the title says what is held fixed and the model."""
+    df, result, p = data.table, data.meta["result"], data.meta["parameters"]
     q = parameter(result["param"])
-    fig, axes = drawing.figure(1, 2, (7.0, 2.9))
+    fig, axes = drawing.figure(1, 2, (8.4, 3.4))
     folds = df[df["branch"] == "fold"]
-    for ax, ycol, label in ((axes[0, 0], "length_nm", "tube length l (nm)"),
-                            (axes[0, 1], "energy_over_kappa", "bending energy E/kappa")):
+    for ax, ycol in ((axes[0, 0], "length_nm"), (axes[0, 1], "energy_over_kappa")):
         drawing.draw_curve(ax, df[q.column].to_numpy(), df[ycol].to_numpy(),
                           df["stable"].to_numpy(bool), color="k",
                           label="traced curve (dashed: unstable)")
@@ -64,8 +67,15 @@ def plot(data: FigureData):
         if result["maxwell"] is not None:
             ax.axvline(result["maxwell"], color="C2", ls="-.", label="Maxwell point")
         ax.set_xlabel(q.label)
-        ax.set_ylabel(label)
+        ax.set_ylabel(drawing.label(ycol))
+        drawing.panel_title(ax, f"traced in {q.tex}")
+        if q.log:
+            ax.set_xscale("log")
     axes[0, 0].legend()
+    fig.suptitle("Solution curve: " + drawing.fixed(
+        {k: p[k] for k in NAMES if k != result["param"]}, p["model"]) + "\n"
+        + drawing.stability_note([p["model"]]), fontsize=8)
+    drawing.place_legends(fig, shared=[axes[0]])
     return fig
 
 

@@ -135,7 +135,7 @@ def plot(data: FigureData):
     ax, diff = axes[0]
     folds = df[df["fold"] != "none"]
     names = []
-    for i, (case, g) in enumerate(folds.groupby("case", sort=False)):
+    for i, (_, g) in enumerate(folds.groupby("case", sort=False)):
         c = f"C{i}"
         ax.plot(g["project_length_nm"], g["project_lambda0_pN_per_nm"], "o", color=c, ms=8,
                 mfc="none", label=_case_text(g.iloc[0]))

@@ -12,9 +12,11 @@ for the ``published`` model, the warning that its -L(0) is not the axial force).
 from __future__ import annotations
 
 from .. import drawing
+from ..parameters import NAMES
 from ..pipeline import FigureData, FigureSpec, Option, RunConfig, physics_options, physics_params
 from ..pulling import pull
 from ..solver import EDGES
+from .landscape import NATURAL_EDGE
 
 #: Default largest tip height (nm): well past the dome at the default parameters (l ~ 110 nm).
 L_MAX_NM = 500.0
@@ -33,9 +35,9 @@ def compute(cfg: RunConfig) -> FigureData:
 def plot(data: FigureData):
     """f(l) with the peak, the free states and the Derenyi plateau; the landscape in kBT."""
     t, r, p = data.table, data.meta["result"], data.meta["parameters"]
-    fig, axes = drawing.figure(1, 2, (7.5, 3.0))
+    fig, axes = drawing.figure(1, 2, (9.0, 3.6))
     ax_f, ax_g = axes[0]
-    ax_f.plot(t["length_nm"], t["force_pN"], color="k", label="f(l)")
+    ax_f.plot(t["length_nm"], t["force_pN"], color="k", label="$f(l)$")
     ax_f.axhline(r["plateau_pN"], color="C0", ls=":", label=r"$2\pi\sqrt{2\kappa\lambda_0}$")
     ax_f.axhline(r["plateau_tube_pN"], color="C2", ls="--", lw=0.8,
                  label="the same at the tube's tension")
@@ -45,15 +47,19 @@ def plot(data: FigureData):
     for z in r["free_states"]:
         ax_f.plot(z["length_nm"], 0.0, "o", mfc="white", color="C1")
     ax_f.axhline(0.0, color="0.6", lw=0.6)
-    ax_f.set(xlabel="tip height l (nm)", ylabel="pole force f (pN)")
+    ax_f.set(xlabel=drawing.label("tip_height"), ylabel=drawing.label("force_pN"))
     ax_f.legend(loc="lower right")
+    drawing.panel_title(ax_f, "force-extension")
     ax_g.plot(t["length_nm"], t["landscape_kBT"], color="k")
-    ax_g.set(xlabel="tip height l (nm)", ylabel=r"$G_0(l) - G_0$(free) ($k_BT$)")
-    title = (f"kappa={p['kappa']:g} pN nm, lambda0={p['lambda0']:g} pN/nm, D0={p['d0']:g} 1/nm, "
-             f"coat={p['coat_area']:g} nm$^2$ ({p['model']}, {data.meta['edge']} edge)")
+    ax_g.set(xlabel=drawing.label("tip_height"),
+             ylabel=r"$G_0(l) - G_0(\mathrm{free})$ ($k_BT$)")
+    drawing.panel_title(ax_g, "energy along the path")
+    edge = NATURAL_EDGE if data.meta["edge"] == "natural" else f"{data.meta['edge']} edge"
+    title = "Pulled tip: " + drawing.fixed({k: p[k] for k in NAMES}, p["model"]) + f"; {edge}"
     if r.get("warning"):
-        title += "\nWARNING: " + r["warning"]
-    fig.suptitle(title, fontsize=7)
+        title += "\nWARNING: " + drawing.wrap(r["warning"], 140)
+    fig.suptitle(title, fontsize=8)
+    drawing.place_legends(fig)
     return fig
 
 

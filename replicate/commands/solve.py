@@ -9,6 +9,7 @@ from __future__ import annotations
 import pandas as pd
 
 from .. import drawing, output
+from ..energy import grand_potential_pN_nm
 from ..membrane import equilibrium
 from ..model import coat_profiles, curvatures
 from ..pipeline import FigureData, FigureSpec, RunConfig, physics_options, physics_params
@@ -37,20 +38,30 @@ def shape_table(sol: Solution) -> pd.DataFrame:
 def compute(cfg: RunConfig) -> FigureData:
     params = physics_params(cfg)
     sol = equilibrium(params, settings=cfg.settings)
-    meta = {"parameters": params.as_dict(), "solver": cfg.settings.as_dict(),
-            "result": sol.summary()}
+    # --json prints ``result``: the parameters it was solved at, the derived quantities, the
+    # overhang (the paper's tube criterion) and the grand potential under tension control
+    result = {"parameters": params.as_dict(), **sol.summary(), "overhang": sol.overhang,
+              "grand_potential_pN_nm": grand_potential_pN_nm(sol)}
+    meta = {"parameters": params.as_dict(), "solver": cfg.settings.as_dict(), "result": result}
     return FigureData(shape_table(sol), meta)
 
 
 def plot(data: FigureData):
+    """The meridian, its parameters and model in the title (on two lines), l and R below."""
     p, r = data.meta["parameters"], data.meta["result"]
     t = data.table
-    fig, axes = drawing.figure(1, 1, (4.0, 4.0))
-    drawing.draw_shape(axes[0, 0], t["r_nm"].to_numpy(), t["z_nm"].to_numpy(), color="k")
-    axes[0, 0].set_title(
-        f"kappa={p['kappa']:g} pN nm, lambda0={p['lambda0']:g} pN/nm, D0={p['d0']:g} 1/nm, "
-        f"coat={p['coat_area']:g} nm$^2$ ({p['model']})\n"
-        f"l = {output.number_text(r['length_nm'], 1)} nm, R = {_radius(r, 1)}", fontsize=7)
+    fig, axes = drawing.figure(1, 1, (8.0, 3.6))
+    ax = axes[0, 0]
+    drawing.draw_shape(ax, t["r_nm"].to_numpy(), t["z_nm"].to_numpy(), color="k")
+    ax.set_aspect("equal", adjustable="box")  # the whole domain, as high as the shape
+    ax.set_xlim(-float(t["r_nm"].max()), float(t["r_nm"].max()))
+    ax.set_ylim(min(-20.0, 1.1 * float(t["z_nm"].min())), max(150.0, 1.2 * float(t["z_nm"].max())))
+    fig.suptitle(drawing.fixed({k: p[k] for k in ("kappa", "lambda0")}) + "\n"
+                 + drawing.fixed({k: p[k] for k in ("d0", "coat_area")}, p["model"]),
+                 fontsize=8)
+    overhang = ", overhangs" if r.get("overhang") else ""
+    drawing.panel_title(ax, f"$l$ = {output.number_text(r['length_nm'], 1)} nm, "
+                            f"$R$ = {_radius(r, 1)}{overhang}", fontsize=8)
     return fig
 
 

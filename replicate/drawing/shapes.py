@@ -56,8 +56,8 @@ def shape_panel(ax, curves: list[tuple[str, pd.DataFrame]], domain_r_nm: float,
     from matplotlib.patches import Rectangle
 
     inset = ax.inset_axes([0.64, 0.70, 0.35, 0.28])
-    for label, df in curves:
-        draw_shape(ax, df["r_nm"].to_numpy(), df["z_nm"].to_numpy(), label=label)
+    for text, df in curves:
+        draw_shape(ax, df["r_nm"].to_numpy(), df["z_nm"].to_numpy(), label=text)
         color = ax.lines[-1].get_color()
         for sign in (1, -1):
             inset.plot(sign * df["r_nm"], df["z_nm"], lw=0.6, color=color)

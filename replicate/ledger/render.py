@@ -8,7 +8,6 @@ committed file.
 
 from __future__ import annotations
 
-
 import pandas as pd
 
 from ..markdown import cell, table
