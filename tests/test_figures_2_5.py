@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from replicate import drawing
 from replicate.membrane import natural_sweep
 from replicate.model import Params
 from replicate.pipeline import QUICK_TOL, load
@@ -207,22 +206,15 @@ def test_overhang_tells_domes_from_tubes(f2, f3, f5):
 # ---------------------------------------------------------------- what a reader sees
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig5"])
-def test_legends_and_insets_leave_the_data_free(quick_all, name):
-    """Redrawn from the written outputs: no legend or inset lies over a data point (line
-    vertices, markers) of its panel (drawing.covered, 3 px clearance for the legends)."""
-    spec = next(s for s in registry() if s.name == name)
-    fig = spec.plot(load(spec, quick_all.out))
-    assert drawing.covered(fig) == []
-
-
 def test_fig5_layout(quick_all):
-    """(a) radius, (a') its deviation from the ideal cylinder (a panel of its own, no inset),
-    (b), (c); lambda_tube markers hollow and drawn above the filled lambda0 ones."""
+    """The paper's (a) radius, (b), (c) lengths in its places, and (d) the deviation of (a)
+    from the ideal cylinder (a panel of its own, no inset); lambda_tube markers hollow and drawn
+    above the filled lambda0 ones. (What every figure shares: tests/test_figure_style.py.)"""
     spec = next(s for s in registry() if s.name == "fig5")
     fig = spec.plot(load(spec, quick_all.out))
     titles = [ax.get_title(loc="left")[:4] for ax in fig.axes]
-    assert titles == ["(a) ", "(a')", "(b) ", "(c) "]
+    assert titles == ["(a) ", "(b) ", "(c) ", "(d) "]
+    assert "ideal cylinder" in fig.axes[3].get_title(loc="left")
     assert not any(ax.child_axes for ax in fig.axes)
     filled, hollow = fig.axes[0].collections[:2]
     assert hollow.get_zorder() > filled.get_zorder()

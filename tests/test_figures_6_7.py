@@ -335,12 +335,11 @@ def _redrawn(quick_runs, name):
 
 
 @pytest.mark.parametrize("name", ["fig6", "fig7", "figS1", "models"])
-def test_legends_and_insets_leave_the_data_free(quick_runs, name):
-    """Redrawn from the written outputs: no legend or inset lies over a data point of its
-    panel; the caption names the fold rule behind the dashed (unstable) branches and, for the
-    published model, that its states are not equilibria of the energy."""
+def test_the_caption_says_what_the_dashes_mean(quick_runs, name):
+    """The caption names the fold rule behind the dashed (unstable) branches and, for the
+    published model, that its states are not equilibria of the energy (what every figure
+    shares, legends off the data included: tests/test_figure_style.py)."""
     fig = _redrawn(quick_runs, name)
-    assert drawing.covered(fig) == []
     caption = fig.get_suptitle()
     assert "fold rule" in caption and "not equilibria of the energy" in caption
 

@@ -1,5 +1,6 @@
-"""The CI workflow runs the README's commands: the test command of Set-up on the lowest and the
-newest supported Python, and the regeneration check of "Comparing outputs"."""
+"""The CI workflow runs the documented commands: the README's Set-up test command on the lowest
+and the newest supported Python, and the regeneration check of docs/outputs.md's "Comparing
+outputs"."""
 
 import re
 from pathlib import Path
@@ -10,9 +11,9 @@ ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW = ROOT / ".github" / "workflows" / "ci.yml"
 
 
-def _readme_commands() -> list[str]:
-    """Every command line of the README's bash blocks (comments stripped)."""
-    text = (ROOT / "README.md").read_text()
+def _readme_commands(doc: str = "README.md") -> list[str]:
+    """Every command line of the bash blocks of ``doc`` (comments stripped)."""
+    text = (ROOT / doc).read_text()
     blocks = re.findall(r"```bash\n(.*?)```", text, flags=re.S)
     return [line.split("  #")[0].strip() for block in blocks for line in block.splitlines()
             if line.strip()]
@@ -36,8 +37,8 @@ def test_the_workflow_runs_the_readmes_test_command_on_the_lowest_and_newest_pyt
     assert _jobs()["test"]["strategy"]["matrix"]["python"] == [lowest, "3.x"]
 
 
-def test_the_scheduled_job_regenerates_and_compares_as_the_readme_says():
-    readme = _readme_commands()
+def test_the_scheduled_job_regenerates_and_compares_as_the_docs_say():
+    readme = _readme_commands("docs/outputs.md")
     lines = [line.strip() for run in _runs(_jobs()["regenerate"]) for line in run.splitlines()]
     replicate = [line for line in lines if line.startswith("replicate ")]
     # compare's --out only puts its overlays beside the regenerated files

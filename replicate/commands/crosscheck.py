@@ -105,10 +105,9 @@ def table_markdown(df: pd.DataFrame) -> str:
     rows = []
     for _, r in df.iterrows():
         if r["fold"] == "none":
-            auto = "none" if int(r["auto_limit_points"]) == 0 else \
-                f"{int(r['auto_limit_points'])} (project: none)"
-            rows.append([r["case"], r["model"], "none", "no fold", f"no limit point ({auto})",
-                         "", "", ""])
+            n = int(r["auto_limit_points"])
+            auto = "no limit point" if n == 0 else f"{n} limit points (DISAGREE)"
+            rows.append([r["case"], r["model"], "none", "no fold", auto, "", "", ""])
         else:
             rows.append([r["case"], r["model"], r["fold"], f"{r['project_lambda0_pN_per_nm']:.9f}",
                          f"{r['auto_lambda0_pN_per_nm']:.9f}", f"{r['rel_diff']:.1e}",

@@ -73,9 +73,12 @@ def _radius(result: dict, digits: int) -> str:
 
 def report(record: dict) -> str:
     r = record["result"]
-    return (f"l = {output.number_text(r['length_nm'])} nm, R = {_radius(r, 2)}, "
-            f"E = {r['energy_pN_nm']:.1f} pN nm (E/kappa = {r['energy_over_kappa']:.3f}), "
-            f"{r['n_nodes']} nodes, {record['seconds']:.2f} s -> {record['outputs']['csv']}")
+    overhang = " (overhangs: a tube)" if r.get("overhang") else ""
+    grand = r.get("grand_potential_pN_nm")
+    return (f"l = {output.number_text(r['length_nm'])} nm{overhang}, R = {_radius(r, 2)}, "
+            f"E = {r['energy_pN_nm']:.1f} pN nm (E/kappa = {r['energy_over_kappa']:.3f})"
+            + ("" if grand is None else f", G = {grand:.1f} pN nm")
+            + f", {r['n_nodes']} nodes, {record['seconds']:.2f} s -> {record['outputs']['csv']}")
 
 
 SPEC = FigureSpec(

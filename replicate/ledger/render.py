@@ -33,38 +33,28 @@ def count_table(claims: pd.DataFrame) -> list[str]:
 
 
 def readme_section(claims: pd.DataFrame, findings: pd.DataFrame) -> str:
-    """The README's findings: the counts of the paper's claims per verdict and model, the
-    headline claims, the paper's inconsistencies, and the project's own findings (apart, not
-    counted). Between the markers."""
+    """The README's short version of the ledger, between the markers: the counts of the
+    paper's claims per verdict and model, the headline claims with their verdicts, and where
+    the full tables are (``data/claims.md``: every claim with its values and evidence, the
+    paper's inconsistencies, the project's own findings)."""
     judged = claims[claims["verdict_published"].ne("not_testable")
                     | claims["verdict_variational"].ne("not_testable")]
+    inconsistencies = int((claims["kind"] == "inconsistency").sum())
     lines = [README_START, GENERATED, "",
-             f"**The paper's claims.** `replicate claims` judges the {len(claims)} statements "
-             "of the paper catalogued in `replicate/ledger/catalog.py`, each cited by its lines "
-             "of the paper's source ([`docs/paper_claims.md`](docs/paper_claims.md)), for each "
-             f"model; {len(claims) - len(judged)} of them no output can judge (`not_testable`, "
-             "with why). Every claim with its lines, values and evidence: "
-             "[`data/claims.md`](data/claims.md).", "", *count_table(claims), "",
-             "Headline claims:", ""]
+             f"`replicate claims` judges {len(claims)} statements of the paper, each cited by "
+             "its lines of the paper's source, in each model; "
+             f"{len(claims) - len(judged)} of them no output can judge (`not_testable`, with "
+             "why).", "", *count_table(claims), ""]
     rows = {r.claim_id: r for r in claims.itertuples()}
-    lines += table(["claim", "lines", "paper", "published", "variational"],
-                   ([f"`{cid}`", rows[cid].paper_lines, rows[cid].paper_value,
-                     *_verdicts(rows[cid])] for cid in HEADLINE if cid in rows))
-    inc = claims[claims["kind"] == "inconsistency"]
-    lines += ["", "The paper against itself (kind `inconsistency`: each statement judged, the "
-                  "value says which side the data take; where the statements are about the "
-                  "paper's inputs, what the project follows):", ""]
-    lines += table(["inconsistency", "lines", "the statements", "published", "variational"],
-                   ([f"`{r.claim_id}`", r.paper_lines, r.paper_value,
-                     *(_verdicts(r) if r.project_choice == "-" or r.verdict_published !=
-                       "not_testable" else (f"not_testable; the project follows: "
-                                            f"{cell(r.project_choice)}", "(same)"))]
-                    for r in inc.itertuples()))
-    lines += ["", "**The project's own findings** (`data/findings.csv`; results the paper does "
-                  "not claim, not counted above):", ""]
-    lines += table(["finding", "model", "value"],
-                   ([r.finding, r.model, r.value] for r in findings.itertuples()))
-    lines.append(README_END)
+    lines += table(["the paper says", "lines", "`published`", "`variational`"],
+                   ([rows[cid].claim, rows[cid].paper_lines,
+                     *(f"**{getattr(rows[cid], f'verdict_{m}')}**" for m in MODELS)]
+                    for cid in HEADLINE if cid in rows))
+    lines += ["", f"Every claim with its values and evidence, the paper's {inconsistencies} "
+                  f"inconsistencies and the project's own {len(findings)} findings: "
+                  "[`data/claims.md`](data/claims.md); the catalogue with the paper's "
+                  "parameters and typos: [`docs/paper_claims.md`](docs/paper_claims.md).",
+              README_END]
     return "\n".join(lines)
 
 
@@ -82,6 +72,17 @@ def claims_markdown(claims: pd.DataFrame, findings: pd.DataFrame) -> str:
     lines += table(["figure", *(f"{m} {v}" for m in MODELS for v in VERDICTS)],
                    ([f, *(int(((claims["figure"] == f) & (claims[f"verdict_{m}"] == v)).sum())
                           for m in MODELS for v in VERDICTS)] for f in groups))
+    inc = claims[claims["kind"] == "inconsistency"]
+    lines += ["", "## The paper against itself", "",
+              "Kind `inconsistency`: each statement judged, the value says which side the data "
+              "take; where the statements are about the paper's inputs, what the project "
+              "follows.", ""]
+    lines += table(["inconsistency", "lines", "the statements", "published", "variational"],
+                   ([f"`{r.claim_id}`", r.paper_lines, r.paper_value,
+                     *(_verdicts(r) if r.project_choice == "-" or r.verdict_published !=
+                       "not_testable" else (f"not_testable; the project follows: "
+                                            f"{cell(r.project_choice)}", "(same)"))]
+                    for r in inc.itertuples()))
     lines += ["", "## Every claim", ""]
     lines += table(["claim", "lines", "kind", "paper", "project's choice", "published",
                     "variational"],
