@@ -129,8 +129,9 @@ def test_series_names_of_the_tables_become_mathtext():
 
 
 def test_the_checks_find_what_they_look_for():
-    """covered names a figure legend over data, unused_entries a legend entry of a style
-    nothing is drawn with (stress's legend listed statuses that did not occur)."""
+    """covered names a figure legend over data and a legend that sticks out over an axis,
+    unused_entries a legend entry of a style nothing is drawn with (stress's legend listed
+    statuses that did not occur)."""
     from matplotlib.patches import Patch
 
     fig, axes = drawing.figure(1, 1, (3.0, 2.0))
@@ -141,6 +142,11 @@ def test_the_checks_find_what_they_look_for():
     assert drawing.unused_entries(fig) == ["legend entry 'failed': no ('area', (1.0, 0.0, 0.0)) "
                                            "drawn"]
     assert any("figure legend over" in c for c in drawing.covered(fig))
+
+    fig, axes = drawing.figure(1, 1, (3.0, 2.0))
+    axes[0, 0].plot([0, 1], [0, 1], "-", label="a curve")
+    axes[0, 0].legend(loc="center left", bbox_to_anchor=(-0.3, 0.5))
+    assert any("out of its axes" in c for c in drawing.covered(fig))
 
 
 def test_a_figure_is_laid_out_once(monkeypatch, quick_all):

@@ -166,18 +166,24 @@ def _name(ax) -> str:
 
 def covered(fig) -> list[str]:
     """What in ``fig`` covers data: for each axes, its legend and each inset that lies over
-    data points, an inset or a text of the axes (see :func:`data_fractions`), and each figure
-    legend that lies over data points of any axes, described in one line each; empty when
-    nothing does. For tests and for checking a figure by eye."""
+    data points, an inset or a text of the axes (see :func:`data_fractions`) or a legend that
+    sticks out of its axes (over an axis and its labels), and each figure legend that lies over
+    data points of any axes, described in one line each; empty when nothing does. For tests
+    and for checking a figure by eye."""
     renderer = settle(fig)
     found = []
     for ax in fig.axes:
         pts = data_fractions(ax)
         leg = ax.get_legend()
         if leg is not None:
-            n = _covers(ax, leg.get_window_extent(renderer), renderer, pts)
+            box = leg.get_window_extent(renderer)
+            n = _covers(ax, box, renderer, pts)
             if n:
                 found.append(f"{_name(ax)}: legend over {n} data points, insets or texts")
+            frame = ax.get_window_extent(renderer).expanded(1.0, 1.0).padded(2.0)
+            if not (frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0
+                    and box.y1 <= frame.y1):
+                found.append(f"{_name(ax)}: legend out of its axes (over an axis)")
         for child in ax.child_axes:
             box = child.get_tightbbox(renderer).transformed(ax.transAxes.inverted())
             n = _hits(pts, (box.x0, box.y0, box.x1, box.y1), (0.0, 0.0))

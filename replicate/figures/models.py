@@ -114,12 +114,11 @@ def _first_variation_panel(ax, t, tol: float) -> None:
                 color=f"C{i}")
     ax.set_yscale("log")
     low = min(ax.get_ylim()[0], 0.3 * tol)
-    ax.axhspan(low, tol, color="0.9", zorder=0,
-               label=f"below the solver tolerance {tol:g}: zero to its accuracy")
+    ax.axhspan(low, tol, color="0.9", zorder=0, label=f"below tol {tol:g}: zero to accuracy")
     ax.set_ylim(low, None)
     ax.set_xlabel(drawing.label("length_nm"))
     ax.set_ylabel("first variation of the energy (relative)")
-    ax.legend(title="0 for an equilibrium of the energy")
+    ax.legend(title="0: an equilibrium of the energy")
     drawing.panel_title(ax, "first variation along (a)")
 
 
