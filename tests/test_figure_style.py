@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = [("folds", "folds_lambda0_d0"), ("crosscheck", None), ("accuracy", None),
              ("stress", None)]
 #: (spec, output name, command line) of the single-case commands, run quick here.
-SINGLE = [("solve", None, ["solve"]), ("pull", None, ["pull", "--quick"]),
+SINGLE = [("solve", None, ["solve", "--quick"]), ("pull", None, ["pull", "--quick"]),
           ("continue", "continue_lambda0",
            ["continue", "--quick", "--from", "0.004", "--to", "0.007"])]
 #: Figures whose title need not name a model: both models, or each case its own.

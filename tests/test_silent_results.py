@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -64,7 +65,9 @@ def test_a_flat_membrane_has_no_radius_and_no_negative_zero(tmp_path):
     assert res.code == 0, res.err
     result = json.loads(res.out)
     assert result["radius_nm"] is None and result["length_nm"] == 0.0
-    assert "-0" not in res.out
+    numbers = [v for v in result.values() if isinstance(v, float)]
+    assert not [v for v in numbers if v == 0.0 and math.copysign(1.0, v) < 0]  # no -0.0
+    assert not re.search(r"(?<![\de.])-0(\.0*)?(?![\d.e])", res.out)
     loaded = output.load("solve", tmp_path)
     assert loaded.record["result"]["radius_nm"] is None
     text = run_cli(["solve", "--d0", "0", *QUICK, "--out", str(tmp_path)]).out

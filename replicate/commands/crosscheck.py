@@ -101,7 +101,7 @@ def compute(cfg: RunConfig) -> FigureData:
 
 def table_markdown(df: pd.DataFrame) -> str:
     """The comparison as a Markdown table, one row per fold (no run times, so that it is the
-    same on every run): the README's docs quote it, ``--json`` and the final lines print it."""
+    same on every run): docs/computing.md quotes it, ``--json`` and the final lines print it."""
     rows = []
     for _, r in df.iterrows():
         if r["fold"] == "none":
