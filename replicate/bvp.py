@@ -11,11 +11,11 @@ In t the pole layer (a ~ r_pole^2) spans many nodes, whereas in a its intervals 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .model import Dimensionless, Params
+from .model import Dimensionless, Params, Profiles, coat_profiles
 
 #: Relative step of the central differences in a BVP unknown: h = FD_STEP * max(1, |u|).
 FD_STEP = 1e-6
@@ -67,6 +67,36 @@ class AreaInterpolant:
         return y if self.rows is None else y[:self.rows]
 
 
+@dataclass
+class MeshTerms:
+    """What the right-hand side needs of the nodes ``t`` besides the state: the areas
+    a = A t^4, da/dt and the coat profiles (:func:`replicate.model.coat_profiles`), kept for
+    the last few node arrays evaluated. solve_bvp evaluates its right-hand side and Jacobian
+    again and again on the same nodes (the mesh, its midpoints, the residual points) while only
+    the state changes, and the profiles (four tanh pairs) cost as much as the rest of the
+    right-hand side. Keyed by the node values (compared exactly) and the coat parameters of
+    the problem, so a p-dependent coat (D0 or the coat area solved for) is recomputed."""
+
+    total: float
+    size: int = 6
+    entries: list = field(default_factory=list)
+
+    def __call__(self, t: np.ndarray, d: Dimensionless
+                 ) -> tuple[np.ndarray, np.ndarray, Profiles]:
+        """(a, da/dt, profiles) at nodes ``t`` for the problem ``d``."""
+        key = (d.c, d.a_coat, d.a_cap, d.g)
+        for k, (nodes, kk, terms) in enumerate(self.entries):
+            if kk == key and nodes.shape == t.shape and np.array_equal(nodes, t):
+                if k:
+                    self.entries.insert(0, self.entries.pop(k))
+                return terms
+        a, dadt = area_and_rate(t, self.total)
+        terms = (a, dadt, coat_profiles(a, d))
+        self.entries.insert(0, (np.array(t, copy=True), key, terms))
+        del self.entries[self.size:]
+        return terms
+
+
 # ---- the unknowns of a BVP
 
 
@@ -75,6 +105,24 @@ def with_unknowns(d: Dimensionless, unknowns: Sequence[str], values: Sequence[fl
     """``d`` with the BVP unknowns ``unknowns`` (fields of Dimensionless: lam, c, a_coat) set
     to ``values``."""
     return replace(d, **{u: float(x) for u, x in zip(unknowns, values, strict=True)})
+
+
+@dataclass
+class UnknownsCache:
+    """:func:`with_unknowns` of one problem, remembered for the last values: solve_bvp calls
+    the right-hand side, its Jacobian and the boundary conditions with the same unknowns
+    many times, and a new :class:`~replicate.model.Dimensionless` (``dataclasses.replace``,
+    its ``__post_init__``) costs ~20 us each time."""
+
+    d: Dimensionless
+    unknowns: tuple[str, ...]
+    last: tuple[tuple[float, ...], Dimensionless] | None = None
+
+    def __call__(self, values: Sequence[float]) -> Dimensionless:
+        key = tuple(float(x) for x in values)
+        if self.last is None or self.last[0] != key:
+            self.last = (key, with_unknowns(self.d, self.unknowns, key))
+        return self.last[1]
 
 
 def shifted_unknown(d: Dimensionless, unknowns: Sequence[str], values: Sequence[float], k: int

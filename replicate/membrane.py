@@ -21,6 +21,7 @@ import numpy as np
 from . import continuation, progress
 from .bvp import moved_nodes
 from .continuation import MIN_STEP_FRACTION, CurveAnalysis, StepSize, SweepPoint, march
+from .continuation.analysis import refine_fold
 from .energy import grand_potential_pN_nm, min_second_variation
 from .model import ParameterError, Params
 from .parameters import Parameter, parameter
@@ -148,6 +149,22 @@ class Family:
 
     def potential(self, state: Solution) -> float:
         return grand_potential_pN_nm(state)
+
+    def fold(self, points: Sequence[continuation.Point]) -> tuple[Solution, int]:
+        """The fold next to the middle one of three traced points, to 1e-8
+        (:func:`replicate.foldcurve.refine.fold_of_trace`: the extended BVP, then a tight solve
+        at its tip height); where the extended solve fails, located by the core's bounded
+        search in height instead and then solved tight the same way."""
+        from .foldcurve.refine import fold_of_trace, tightened  # foldcurve builds on this
+
+        try:
+            return fold_of_trace(self.base, self.param, self.settings, points), 2
+        except SolveError:
+            values = [p.value for p in points]
+            near = continuation.Branch(self, min(values), max(values), tuple(points), 0, 0.0,
+                                       "three points around a fold")
+            fold, n = refine_fold(near, 1)
+            return tightened(fold.state, self.param, self.settings), n + 1
 
     def stability(self, state: Solution, neighbours: Sequence[Solution]) -> float:
         return min_second_variation(state, 24, tuple(neighbours))

@@ -241,10 +241,17 @@ def coat_profiles(a: np.ndarray, d: Dimensionless) -> tuple[np.ndarray, ...]:
 # ---------------------------------------------------------------- the BVP
 
 
-def rhs(a: np.ndarray, y: np.ndarray, d: Dimensionless) -> np.ndarray:
-    """Right-hand side dy/da, shape (6, m), for states ``y`` of shape (6, m)."""
+#: The coat profiles C0, D0, C0', D0' at a mesh (:func:`coat_profiles`), which a caller that
+#: evaluates the right-hand side many times on the same mesh passes in precomputed.
+Profiles = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def rhs(a: np.ndarray, y: np.ndarray, d: Dimensionless,
+        profiles: Profiles | None = None) -> np.ndarray:
+    """Right-hand side dy/da, shape (6, m), for states ``y`` of shape (6, m); ``profiles``:
+    :func:`coat_profiles` at ``a`` for ``d`` when the caller has them."""
     r, _, psi, h, ell, lam = y
-    c0, d0, dc0, dd0 = coat_profiles(a, d)
+    c0, d0, dc0, dd0 = coat_profiles(a, d) if profiles is None else profiles
     s, co = np.sin(psi), np.cos(psi)
     dev = s / r - h
     w = (h - c0) ** 2 + (dev - d0) ** 2
@@ -260,10 +267,11 @@ def rhs(a: np.ndarray, y: np.ndarray, d: Dimensionless) -> np.ndarray:
     return out
 
 
-def rhs_jac(a: np.ndarray, y: np.ndarray, d: Dimensionless) -> np.ndarray:
-    """Analytic Jacobian d(rhs)/dy, shape (6, 6, m)."""
+def rhs_jac(a: np.ndarray, y: np.ndarray, d: Dimensionless,
+            profiles: Profiles | None = None) -> np.ndarray:
+    """Analytic Jacobian d(rhs)/dy, shape (6, 6, m) (``profiles`` as in :func:`rhs`)."""
     r, _, psi, h, ell, lam = y
-    c0, d0, dc0, dd0 = coat_profiles(a, d)
+    c0, d0, dc0, dd0 = coat_profiles(a, d) if profiles is None else profiles
     s, co = np.sin(psi), np.cos(psi)
     dev = s / r - h
     w = (h - c0) ** 2 + (dev - d0) ** 2

@@ -24,14 +24,14 @@ from scipy.integrate import solve_bvp
 from . import model
 from .bvp import (
     AreaInterpolant,
-    area_and_rate,
+    MeshTerms,
+    UnknownsCache,
     area_of_t,
     initial_mesh,
     mesh_in_t,
     moved_nodes,
     refined_mesh,
     shifted_unknown,
-    with_unknowns,
 )
 from .model import LAM, PSI, Dimensionless, L, Params, R, Z
 from .parameters import parameter
@@ -230,8 +230,7 @@ class Solution:
         of its maximum (the cylinder of a tube; the steepest part of a dome). The band edges
         are located by linear interpolation on an 8x refined mesh, so the value does not jump
         with the mesh (converges like l and E: 1e-9 relative at tol 1e-8)."""
-        a = refined_mesh(self.a, 8)
-        y = self(a)
+        a, y = self._fine
         steep = np.abs(np.sin(y[PSI]))
         frac = _fraction_above(steep, 0.99 * steep.max())
         r, f = y[R], y[component]
@@ -262,7 +261,13 @@ class Solution:
         """Whether the meridian overhangs, the paper's criterion for a tube: r(s) decreases
         somewhere along it (dr/ds = cos psi < 0, i.e. |psi| > pi/2), so that some r is met at
         several heights z. Evaluated on the 8x refined mesh of :meth:`band_mean`."""
-        return bool((np.cos(self(refined_mesh(self.a, 8))[PSI]) < 0.0).any())
+        return bool((np.cos(self._fine[1][PSI]) < 0.0).any())
+
+    @cached_property
+    def _fine(self) -> tuple[np.ndarray, np.ndarray]:
+        """The 8x refined mesh and the state on it (:meth:`band_mean`, :attr:`overhang`)."""
+        a = refined_mesh(self.a, 8)
+        return a, self(a)
 
     @cached_property
     def energy_over_kappa(self) -> float:
@@ -382,21 +387,25 @@ class BVP:
         self.height = height
         self.total = self.d0.a_total
         self.watch = watch
+        self.terms = MeshTerms(self.total)
+        self._dims = UnknownsCache(self.d0, (self.unknown,)) if self.unknown else None
 
     def dims(self, p) -> Dimensionless:
-        return with_unknowns(self.d0, (self.unknown,), p[:1]) if self.unknown else self.d0
+        return self._dims(p[:1]) if self._dims is not None else self.d0
 
     def fun(self, t: np.ndarray, y: np.ndarray, p=None) -> np.ndarray:
         """dy/dt, shape (6, m)."""
         if self.watch is not None:
             self.watch(y)
-        a, dadt = area_and_rate(t, self.total)
-        return model.rhs(a, y, self.dims(p)) * dadt
+        d = self.dims(p)
+        a, dadt, profiles = self.terms(t, d)
+        return model.rhs(a, y, d, profiles) * dadt
 
     def jac(self, t: np.ndarray, y: np.ndarray, p=None):
         """df/dy, shape (6, 6, m); under control also df/dp, shape (6, 1, m)."""
-        x, dadt = area_and_rate(t, self.total)
-        dfdy = model.rhs_jac(x, y, self.dims(p)) * dadt
+        d = self.dims(p)
+        x, dadt, profiles = self.terms(t, d)
+        dfdy = model.rhs_jac(x, y, d, profiles) * dadt
         if not self.controlled:
             return dfdy
         if self.unknown in (None, "lam"):  # force and tension enter only the boundary conditions

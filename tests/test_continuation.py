@@ -1,10 +1,11 @@
 """Continuation: the core on a problem with a known answer, then the membrane's folds,
 transitions, hysteresis and stability (the cusp: tests/test_foldcurve.py).
 
-Measured accuracy of located values (lambda0 curves at kappa 168): fold values at tol 1e-4
-differ from tol 1e-6 by <= 2e-6 (relative), at tol 1e-3 by <= 4e-5; the steepest point by
-1e-7 between tolerances and ~1e-4 with the trace step (spline through points <= 6 nm apart).
-Regression tolerances below are set from these numbers.
+Measured accuracy of located values (lambda0 curves at kappa 168): fold values, solved tight
+at the fold (replicate.foldcurve.refine), differ from those of a trace at tol 1e-7 by <= 5e-9
+(relative) at tol 1e-4 and 1e-3 alike; the steepest point by 1e-7 between tolerances and ~1e-4
+with the trace step (spline through points <= 6 nm apart). Regression tolerances below are set
+from these numbers.
 """
 
 import json
@@ -14,7 +15,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from replicate import Params
+from replicate import Params, SolverSettings
 from replicate.cli import cli
 from replicate.continuation import (
     StepSize,
@@ -29,8 +30,8 @@ from replicate.energy import grand_potential_pN_nm, min_second_variation
 from replicate.membrane import curve as analyse_curve
 from replicate.membrane import natural_sweep
 
-FOLD_RTOL = 2e-5
-FOLD_ACCURACY = 2e-6  # relative accuracy of a fold value at tol 1e-4
+FOLD_RTOL = 2e-8
+FOLD_ACCURACY = 1e-8  # relative accuracy of a fold value (against a trace at tol 1e-7)
 STEEPEST_RTOL = 5e-4
 BASE = Params(kappa=168, coat_area=37700)
 
@@ -205,15 +206,35 @@ def test_fold_pairs(name, request, num_regression):
     for f in curve.folds:  # a fold carries its refined state
         assert f.state.length_nm == pytest.approx(f.height, abs=1e-9)
         assert f.state.params.lambda0 == pytest.approx(f.value, rel=1e-12)
-    # fold values are good to ~2e-6 relative at tol 1e-4 (AUTO-07p agrees to 1.2e-6); the
-    # window is their difference (absolute tolerance); the tip height at a fold is poorly
-    # determined (the parameter is stationary there): 0.01 nm
+    # fold values are good to 1e-8 relative (solved tight at the fold); the window is their
+    # difference (absolute tolerance); the tip height at a fold is poorly determined (the
+    # parameter is stationary there): 1e-3 nm
     num_regression.check(
         {"fold_low": lo, "fold_high": hi, "window": hi - lo,
          "fold1_length_nm": curve.folds[0].height, "fold2_length_nm": curve.folds[1].height},
         default_tolerance={"rtol": FOLD_RTOL},
         tolerances={"window": {"atol": 4 * FOLD_ACCURACY * hi},
-                    "fold1_length_nm": {"atol": 0.01}, "fold2_length_nm": {"atol": 0.01}})
+                    "fold1_length_nm": {"atol": 1e-3}, "fold2_length_nm": {"atol": 1e-3}})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("base", [BASE.with_(d0=0.017), BASE.with_(kappa=42, d0=0.015,
+                                                                   model="variational")],
+                         ids=["published-k168-d017", "variational-k42-d015"])
+def test_folds_within_1e8_of_a_trace_at_tol_1e7(base):
+    """The folds of the default (tol 1e-4) and the --quick (1e-3) trace agree with those of a
+    trace at tol 1e-7 (AUTO-07p's accuracy) to 1e-8 relative: each is solved tight at the
+    fold, whatever the tolerance of the trace that found it."""
+    ref = analyse_curve(base, "lambda0", 0.005, 0.1, SolverSettings(tol=1e-7))
+    assert len(ref.folds) == 2
+    # the tip height is that of the extended solve at the trace's tolerance (measured
+    # 1.5e-5 nm off at tol 1e-4, 1.3e-3 nm at 1e-3): the value's error is quadratic in it
+    for tol, height_atol in ((1e-4, 1e-4), (1e-3, 5e-3)):
+        got = analyse_curve(base, "lambda0", 0.005, 0.1, SolverSettings(tol=tol))
+        np.testing.assert_allclose([f.value for f in got.folds], [f.value for f in ref.folds],
+                                   rtol=1e-8, atol=0)
+        np.testing.assert_allclose([f.height for f in got.folds],
+                                   [f.height for f in ref.folds], atol=height_atol)
 
 
 def _jump(points):

@@ -108,6 +108,20 @@ def refine_fold(branch: Branch, i: int, xatol: float = 1e-3) -> tuple[Fold, int]
     return Fold(p.value, p.height, "min" if sign > 0 else "max", p.state), calls["n"] + 1
 
 
+def fold_near(branch: Branch, i: int, xatol: float = 1e-3) -> tuple[Fold, int]:
+    """The fold next to point ``i`` (an interior extremum of the parameter): the problem's own
+    exact fold solve from the three points around it (:meth:`Problem.fold`, optional) when it
+    has one, else :func:`refine_fold`. Returns the fold and the number of solves."""
+    pts = branch.points
+    kind = "min" if pts[i].value < pts[i - 1].value else "max"
+    exact = getattr(branch.problem, "fold", None)
+    if exact is None:
+        return refine_fold(branch, i, xatol)
+    state, n = exact(pts[i - 1:i + 2])
+    p = point(branch.problem, state)
+    return Fold(p.value, p.height, kind, state), n
+
+
 def extrema(values: np.ndarray) -> list[int]:
     """Indices of the interior extrema of a sequence (where its differences change sign)."""
     dv = np.diff(values)
@@ -169,8 +183,8 @@ def maxwell_point(branch: Branch, folds: tuple[Fold, ...]) -> float | None:
 
 
 def analyse(branch: Branch, stability: bool = False, xatol: float = 1e-3) -> CurveAnalysis:
-    """Folds (refined to ``xatol`` in height), transition, bistable window, Maxwell point and
-    stability of a traced curve.
+    """Folds (:func:`fold_near`: the problem's exact fold solve, else refined to ``xatol`` in
+    height), transition, bistable window, Maxwell point and stability of a traced curve.
 
     Stability by the fold rule: the small-height end is stable and each saddle-node fold flips
     it (``stable``). With ``stability=True`` the smallest eigenvalue of the second variation is
@@ -181,7 +195,7 @@ def analyse(branch: Branch, stability: bool = False, xatol: float = 1e-3) -> Cur
     n_solves = branch.n_solves
     folds = []
     for i in extrema(branch.values):
-        fold, n = refine_fold(branch, i, xatol)
+        fold, n = fold_near(branch, i, xatol)
         folds.append(fold)
         n_solves += n
     if folds:  # the refined fold states join the curve

@@ -68,6 +68,13 @@ class Problem(Protocol[State]):
         """One line for a failed solve: where (the parameter value) and why."""
         ...
 
+    def fold(self, points: Sequence[Any]) -> tuple[State, int]:
+        """Optional: the fold next to the middle one of three consecutive curve points (an
+        extremum of the parameter), solved exactly to the problem's accuracy, and the number
+        of solves it took. Without it the core refines folds by a bounded search in height
+        (:func:`replicate.continuation.analysis.refine_fold`)."""
+        ...
+
     def stability(self, state: State, neighbours: Sequence[State]) -> float:
         """Smallest eigenvalue of the second variation at ``state`` (negative: unstable);
         ``neighbours``: the states either side on the curve."""

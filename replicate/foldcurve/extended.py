@@ -12,7 +12,8 @@ from .. import model
 from ..bvp import (
     FD_STEP,
     AreaInterpolant,
-    area_and_rate,
+    MeshTerms,
+    UnknownsCache,
     area_of_t,
     mesh_in_t,
     shifted_unknown,
@@ -66,6 +67,9 @@ class ExtendedProblem:
     unknowns: tuple[str, ...]
     height: float | None = None
     arc: Arclength | None = None
+    #: the nodes' areas and coat profiles, and the problem at the last unknowns (caches)
+    terms: MeshTerms = field(init=False, repr=False, compare=False)
+    dims: UnknownsCache = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         extra = (self.height is not None) + (self.arc is not None)
@@ -73,6 +77,8 @@ class ExtendedProblem:
             raise ValueError("one unknown alone, or two with a prescribed height or arclength")
         if len(set(self.unknowns)) != len(self.unknowns):
             raise ValueError(f"unknowns must differ, got {self.unknowns}")
+        object.__setattr__(self, "terms", MeshTerms(self.d.a_total))
+        object.__setattr__(self, "dims", UnknownsCache(self.d, self.unknowns))
 
     @property
     def n_extra(self) -> int:
@@ -84,23 +90,24 @@ class ExtendedProblem:
 
     def fun(self, t: np.ndarray, yy: np.ndarray, p: np.ndarray) -> np.ndarray:
         """dY/dt for Y = [y, v], shape (12, m)."""
-        a, dadt = area_and_rate(t, self.d.a_total)
-        d = with_unknowns(self.d, self.unknowns, p)
+        d = self.dims(p)
+        a, dadt, prof = self.terms(t, d)
         y, v = yy[:N_STATE], yy[N_STATE:]
-        f = model.rhs(a, y, d)
-        jv = _jv(model.rhs_jac(a, y, d), v)
+        f = model.rhs(a, y, d, prof)
+        jv = _jv(model.rhs_jac(a, y, d, prof), v)
         return np.vstack([f, jv]) * dadt
 
     def fun_jac(self, t: np.ndarray, yy: np.ndarray,
                 p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """dfdy (12, 12, m) and dfdp (12, k, m); see docs/foldcurve.md."""
-        a, dadt = area_and_rate(t, self.d.a_total)
-        d = with_unknowns(self.d, self.unknowns, p)
+        d = self.dims(p)
+        a, dadt, prof = self.terms(t, d)
         y, v = yy[:N_STATE], yy[N_STATE:]
         n, m = N_STATE, t.size
-        j = model.rhs_jac(a, y, d)
+        j = model.rhs_jac(a, y, d, prof)
         eps = FD_STEP * max(1.0, float(np.max(np.abs(y)))) / max(1e-300, float(np.max(np.abs(v))))
-        dj = (model.rhs_jac(a, y + eps * v, d) - model.rhs_jac(a, y - eps * v, d)) / (2.0 * eps)
+        dj = (model.rhs_jac(a, y + eps * v, d, prof)
+              - model.rhs_jac(a, y - eps * v, d, prof)) / (2.0 * eps)
         dfdy = np.zeros((2 * n, 2 * n, m))
         dfdy[:n, :n] = j
         dfdy[n:, n:] = j
@@ -117,7 +124,7 @@ class ExtendedProblem:
     def bc(self, ya: np.ndarray, yb: np.ndarray, p: np.ndarray) -> np.ndarray:
         """6 membrane BCs, 6 linearised BCs, v_z(0) = 1 and the height or arclength condition."""
         n = N_STATE
-        d = with_unknowns(self.d, self.unknowns, p)
+        d = self.dims(p)
         res = model.boundary_residual(ya[:n], yb[:n], d)
         dya, dyb = model.boundary_jac(ya[:n], yb[:n], d)
         lin = dya @ ya[n:] + dyb @ yb[n:]
@@ -135,7 +142,7 @@ class ExtendedProblem:
         """Exact Jacobians of :meth:`bc` with respect to ya, yb and p."""
         n, k = N_STATE, len(self.unknowns)
         nbc = 2 * n + 1 + self.n_extra
-        d = with_unknowns(self.d, self.unknowns, p)
+        d = self.dims(p)
         dya, dyb = model.boundary_jac(ya[:n], yb[:n], d)
         ja, jb = np.zeros((nbc, 2 * n)), np.zeros((nbc, 2 * n))
         ja[:n, :n], jb[:n, :n] = dya, dyb

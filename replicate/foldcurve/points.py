@@ -222,7 +222,7 @@ def lagrange(s: np.ndarray, at: float) -> tuple[np.ndarray, np.ndarray]:
 START_POINTS = 24
 
 
-def _fold_from_points(pair: Pair, pts: Sequence[Point]) -> FoldPoint:
+def fold_from_points(pair: Pair, pts: Sequence[Point]) -> FoldPoint:
     """The fold next to the middle of three traced points (a local extremum of p1 along the
     curve in tip height): the parabola through p1(l) gives its height l*, the quadratic
     interpolant of the three states its state and, differentiated in l, its null vector
@@ -253,7 +253,7 @@ def start_folds(pair: Pair, value2: float, p1_range: tuple[float, float]
     The curve is traced by :func:`replicate.continuation.trace` of the membrane family
     (:class:`replicate.membrane.Family`: tip-height control, from the dome end), first for
     START_POINTS points, over the whole range only if those do not show two folds. Each fold
-    is solved directly from the three traced points around it (:func:`_fold_from_points`);
+    is solved directly from the three traced points around it (:func:`fold_from_points`);
     should that fail, it is refined as the one-parameter analysis does
     (:func:`replicate.continuation.analysis.refine_fold`) and its null vector taken from two
     controlled states 0.5 nm either side."""
@@ -267,7 +267,7 @@ def start_folds(pair: Pair, value2: float, p1_range: tuple[float, float]
     for i in extrema(branch.values):
         n += 1
         try:
-            out.append(_fold_from_points(pair, branch.points[i - 1:i + 2]))
+            out.append(fold_from_points(pair, branch.points[i - 1:i + 2]))
             continue
         except SolveError:
             pass
