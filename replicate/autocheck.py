@@ -23,6 +23,7 @@ with numpy 2) and compares them with the folds of
 from __future__ import annotations
 
 import os
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -450,6 +451,7 @@ class AutoRun:
         seconds: run time of the AUTO executable (s); compile_seconds: gfortran (s).
         start: the start state (solved by :func:`replicate.solve`).
         stdout: AUTO's terminal output.
+        cpu_seconds: CPU time of the AUTO executable (user + system, s; one OpenMP thread).
     """
 
     folds: tuple[Fold, ...]
@@ -458,6 +460,7 @@ class AutoRun:
     compile_seconds: float
     start: Solution
     stdout: str
+    cpu_seconds: float = float("nan")
 
     @property
     def stop(self) -> int:
@@ -493,13 +496,19 @@ def run_auto(base: Params, lo: float, hi: float, settings: SolverSettings | None
         write_dat(work / f"{DATA}.dat", start)
         compile_s = compile_fortran(work, [f"{EQUATION}.f90"], f"{EQUATION}.exe")
         shutil.copy(work / f"c.{EQUATION}", work / "fort.2")
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), _children_cpu()
         out = _run([f"./{EQUATION}.exe"], work)
-        seconds = time.perf_counter() - t0
+        seconds, cpu = time.perf_counter() - t0, _children_cpu() - c0
         rows = tuple(read_branch(work / "fort.7"))
     folds = tuple(Fold(tension.from_unknown(base, r.lam).lambda0, -base.r0 * r.z0)
                   for r in rows if r.ty in TY_LP)
-    return AutoRun(folds, rows, seconds, compile_s, start, out)
+    return AutoRun(folds, rows, seconds, compile_s, start, out, cpu)
+
+
+def _children_cpu() -> float:
+    """User + system CPU seconds of this process's finished child processes."""
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
 
 
 # ---------------------------------------------------------------- the comparison
@@ -515,8 +524,10 @@ class CrossCheck:
         rel_diff: |lambda0_auto - lambda0_project| / lambda0_project, fold by fold (empty if
             the counts differ).
         length_diff_nm: l_auto - l_project at each fold (nm).
-        auto_seconds: AUTO's run time (s); project_seconds: analyse_curve's (s).
+        auto_seconds: AUTO's run time (s); project_seconds: analyse_curve's (s): the trace
+            and the folds solved tight.
         auto_range_nm: range of tube lengths AUTO's branch covered (nm).
+        auto_cpu_seconds, project_cpu_seconds: the same as CPU time (s; AUTO on one thread).
     """
 
     base: Params
@@ -529,6 +540,8 @@ class CrossCheck:
     auto_seconds: float
     project_seconds: float
     auto_range_nm: tuple[float, float]
+    auto_cpu_seconds: float = float("nan")
+    project_cpu_seconds: float = float("nan")
 
     @property
     def same_count(self) -> bool:
@@ -570,9 +583,9 @@ def cross_check(base: Params, lo: float, hi: float, settings: SolverSettings | N
     [lo, hi] (pN/nm) at the other parameters of ``base`` (same solver settings for the start
     state and the project's curve; ``ntst``: AUTO's mesh intervals)."""
     run = run_auto(base, lo, hi, settings, max_length_nm, folder, ntst)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     curve = analyse_curve(base, "lambda0", lo, hi, settings)
-    project_s = time.perf_counter() - t0
+    project_s, project_cpu = time.perf_counter() - t0, time.process_time() - c0
     project = tuple(Fold(f.value, f.height) for f in curve.folds)
     same = len(project) == len(run.folds)
     rel = tuple(abs(a.lambda0 - p.lambda0) / p.lambda0
@@ -580,7 +593,7 @@ def cross_check(base: Params, lo: float, hi: float, settings: SolverSettings | N
     dl = tuple(a.length_nm - p.length_nm
                for p, a in zip(project, run.folds, strict=True)) if same else ()
     return CrossCheck(base, lo, hi, project, run.folds, rel, dl, run.seconds, project_s,
-                      (run.min_length_nm, run.max_length_nm))
+                      (run.min_length_nm, run.max_length_nm), run.cpu_seconds, project_cpu)
 
 
 @dataclass(frozen=True)

@@ -183,12 +183,85 @@ def directions(
     return np.vstack([phi, tangent / scale]), np.vstack([dphi, dtangent / scale])
 
 
-def hessian(
+def _trapz_weights(a: np.ndarray) -> np.ndarray:
+    """Weights w of the trapezoid rule on grid ``a``: int f da = sum w f."""
+    h = np.diff(a)
+    return 0.5 * (np.concatenate([h, [0.0]]) + np.concatenate([[0.0], h]))
+
+
+def _cumtrapz_adjoint(beta: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """gamma with sum_i beta_i (cumtrapz g)_i = sum_l gamma_l g_l for every g on grid ``a``
+    (the transpose of the cumulative trapezoid, by suffix sums)."""
+    h = np.diff(a)
+    suffix = np.cumsum(beta[::-1])[::-1]  # S_l = sum_{i >= l} beta_i
+    gamma = np.zeros_like(beta)
+    gamma[:-1] += 0.5 * h * suffix[1:]  # g_l in the interval (l, l + 1), felt for i > l
+    gamma[1:] += 0.5 * h * suffix[1:]  # g_l in the interval (l - 1, l), felt for i >= l
+    return gamma
+
+
+def _density_derivatives(a: np.ndarray, psi: np.ndarray, dpsi: np.ndarray, d: Dimensionless
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """First and second partial derivatives of the energy density W(u, p, R) of
+    :func:`_density` in u = psi, p = psi' and R = r^2 at the meridian (psi, psi') on grid
+    ``a``: shapes (3, m) and (3, 3, m), in the order (u, p, R). With r = sqrt(R),
+    H = (r p + sin u / r) / 2 and D = (sin u / r - r p) / 2."""
+    r = np.sqrt(d.r_pole**2 + 2.0 * _cumtrapz(np.cos(psi), a))
+    c0, d0, _, _ = model.coat_profiles(a, d)
+    s, c, p = np.sin(psi), np.cos(psi), dpsi
+    zero = np.zeros_like(r)
+    # g1 = r p and g2 = sin(u) / r, their gradients and Hessians in (u, p, R)
+    g1 = [zero, r, p / (2 * r)]
+    g2 = [c / r, zero, -s / (2 * r**3)]
+    g1xy = np.zeros((3, 3, r.size))
+    g2xy = np.zeros((3, 3, r.size))
+    g1xy[1, 2] = g1xy[2, 1] = 1.0 / (2 * r)
+    g1xy[2, 2] = -p / (4 * r**3)
+    g2xy[0, 0] = -s / r
+    g2xy[0, 2] = g2xy[2, 0] = -c / (2 * r**3)
+    g2xy[2, 2] = 3 * s / (4 * r**5)
+    hx = 0.5 * (np.array(g1) + np.array(g2))
+    dx = 0.5 * (np.array(g2) - np.array(g1))
+    hxy, dxy = 0.5 * (g1xy + g2xy), 0.5 * (g2xy - g1xy)
+    ah = 0.5 * (r * p + s / r) - c0  # H - C0
+    ad = 0.5 * (s / r - r * p) - d0  # D - D0
+    grad = 2 * ah * hx + 2 * ad * dx
+    hess = 2 * (hx[:, None] * hx[None, :] + dx[:, None] * dx[None, :] + ah * hxy + ad * dxy)
+    return grad, hess
+
+
+def hessian(sol: Solution, phi: np.ndarray, dphi: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Hessian of F[psi] (units of 2 pi kappa) in the directions ``phi`` (with a-derivatives
+    ``dphi``, shape (n, m) on grid ``a``), shape (n, n): the exact second derivative of the
+    discretised F of :func:`functional_parts` (trapezoid rule, r^2 by the cumulative
+    trapezoid) in the amplitudes, from the partial derivatives of W in (psi, psi', r^2)
+    (:func:`_density_derivatives`) and the linearisation of r^2 = r_pole^2 + 2 int cos psi.
+    Agrees with the central differences of :func:`hessian_fd` to their own error (~1e-6
+    relative); costs a few matrix products instead of ~1,300 functional evaluations."""
+    d = sol.dimensionless
+    psi, dpsi = _meridian(sol, a)
+    grad, hess = _density_derivatives(a, psi, dpsi, d)
+    w = _trapz_weights(a)
+    # d(r^2)/d eps_j = -2 cumtrapz(sin psi phi_j); the second derivative -2 cumtrapz(cos psi
+    # phi_j phi_k) enters through W_R and the tension term: sum_l gamma_l cos psi phi_j phi_k
+    q = -2.0 * _cumtrapz(np.sin(psi) * phi, a)
+    beta = -2.0 * w * grad[2]
+    beta[-1] += d.lam
+    gamma = _cumtrapz_adjoint(beta, a)
+    x = (phi, dphi, q)
+    h = (phi * (gamma * np.cos(psi))) @ phi.T
+    for i in range(3):
+        for j in range(3):
+            h += (x[i] * (w * hess[i, j])) @ x[j].T
+    return 0.5 * (h + h.T)
+
+
+def hessian_fd(
     sol: Solution, phi: np.ndarray, dphi: np.ndarray, a: np.ndarray, eps: float = 1e-3
 ) -> np.ndarray:
     """Hessian of F[psi] (units of 2 pi kappa) in the directions ``phi`` (with a-derivatives
     ``dphi``, shape (n, m) on grid ``a``), by central differences of F in pairs of amplitudes;
-    shape (n, n)."""
+    shape (n, n). The independent check of :func:`hessian` (and ~10x its cost)."""
     d = sol.dimensionless
     psi, dpsi = _meridian(sol, a)
     n = phi.shape[0]
@@ -210,13 +283,15 @@ def min_second_variation(
     n_modes: int = 24,
     neighbours: tuple[Solution, Solution] | None = None,
     refine: int = 4,
+    finite_differences: bool = False,
 ) -> float:
     """Smallest eigenvalue of the second variation of F under tension control (Rayleigh-Ritz in
     :func:`directions`, generalised eigenproblem H v = mu M v with the L2 mass matrix M):
     negative means unstable. Its sign does not depend on the metric (Sylvester's law of
-    inertia); the Ritz value is an upper bound of the true smallest eigenvalue."""
+    inertia); the Ritz value is an upper bound of the true smallest eigenvalue. H is
+    :func:`hessian` (``finite_differences``: :func:`hessian_fd`, the check)."""
     a = refined_mesh(sol.a, refine)
     phi, dphi = directions(sol, a, n_modes, neighbours)
-    h = hessian(sol, phi, dphi, a)
-    mass = _trapz(phi[:, None, :] * phi[None, :, :], a)
+    h = (hessian_fd if finite_differences else hessian)(sol, phi, dphi, a)
+    mass = (phi * _trapz_weights(a)) @ phi.T
     return float(eigh(h, mass, eigvals_only=True)[0])

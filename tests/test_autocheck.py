@@ -79,10 +79,11 @@ def test_auto_limit_points_match_project_folds(case):
     print(check.summary())
     assert len(check.project) == case.n_folds
     assert len(check.auto) == case.n_folds  # no AUTO limit point where the project has no fold
-    assert check.agrees(1e-5), check.summary()
+    assert check.agrees(1e-7), check.summary()  # the project's folds are solved tight
     for p, a in zip(check.project, check.auto, strict=True):
-        assert abs(a.length_nm - p.length_nm) < 0.05
+        assert abs(a.length_nm - p.length_nm) < 1e-3
     assert check.auto_range_nm[1] > 200.0  # AUTO's branch reached a long tube
+    assert check.auto_cpu_seconds > 0 and check.project_cpu_seconds > 0
 
 
 def test_crosscheck_command_without_auto(monkeypatch, tmp_path):

@@ -115,8 +115,12 @@ def test_core_finds_the_folds_window_and_maxwell_point_of_a_cubic(cubic):
     h = cubic.branch.heights
     away = np.abs(np.abs(h) - 1) > 1e-3  # off the fold states, which end two segments
     assert np.all(cubic.stable[away] == (np.abs(h[away]) > 1))  # the fold rule
-    # the second variation agrees with the fold rule
-    assert np.all((cubic.second_variation[away] > 0) == cubic.stable[away])
+    # the second variation, computed at the two ends of each segment, agrees with the fold rule
+    done = ~np.isnan(cubic.second_variation)
+    for seg in range(3):
+        on = np.flatnonzero((cubic.segment == seg) & away)
+        assert done[on[0]] and done[on[-1]] and done[on].sum() == 2
+    assert np.all((cubic.second_variation[done] > 0) == cubic.stable[done])
 
 
 def test_core_steepest_point():
@@ -296,6 +300,34 @@ def test_stability_flips_at_each_fold(variational_015):
         sign[name] = np.sign(min_second_variation(pts[i].state, 24, nb))
         assert curve.stable[i] == (name != "unstable")
     assert sign == {"dome": 1.0, "unstable": -1.0, "tube": 1.0}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["variational_015", "published_017"])
+def test_segment_stability_against_the_full_hessian_at_every_point(name, request):
+    """The second variation of a curve is computed at the ends of each segment between folds
+    (and, where they differ in sign, where it changes), with the exact Hessian of the
+    discretised energy (energy.hessian). At every point of the curve the finite-difference
+    Hessian (energy.hessian_fd) gives the sign of the computed points either side of it in
+    its segment, and at the computed points the same eigenvalue (both models; in the
+    published one, whose states are not equilibria of the energy, it changes sign on the
+    dome branch before the fold)."""
+    curve = request.getfixturevalue(name)
+    an = analyse_curve(curve.problem.base, "lambda0", 0.005, 0.1, stability=True)
+    pts, sv = an.branch.points, an.second_variation
+    folds = [f.height for f in an.folds]
+    for i, p in enumerate(pts):
+        if min(abs(p.height - h) for h in folds) < 1e-6:
+            continue  # a fold state: the second variation vanishes there
+        nb = (pts[max(i - 1, 0)].state, pts[min(i + 1, len(pts) - 1)].state)
+        full = min_second_variation(p.state, 24, nb, finite_differences=True)
+        same = np.flatnonzero((an.segment == an.segment[i]) & ~np.isnan(sv))
+        left, right = same[same <= i], same[same >= i]
+        assert left.size and right.size, (i, "no computed point on a side")
+        sides = {np.sign(sv[left[-1]]), np.sign(sv[right[0]])}
+        assert sides == {np.sign(full)}, (i, p.height, full, sides)
+        if not np.isnan(sv[i]):  # the differences' own error, eps^2 = 1e-6 of O(10) terms
+            assert sv[i] == pytest.approx(full, abs=5e-5)
 
 
 def test_unstable_branch_has_larger_grand_potential(variational_015):

@@ -36,8 +36,19 @@ from ..model import Params
 from ..parameters import parameter, value_range
 from ..pipeline import FigureData, FigureError, FigureSpec, Option, RunConfig
 
-#: The agreement the issue asks for: every fold within this relative difference.
-RTOL = 1e-5
+#: The agreement asked for: every fold's lambda0 within this relative difference of AUTO's
+#: (AUTO-07p's own accuracy at NTST 400, NCOL 4 is ~1e-9; the project's folds, solved tight at
+#: the fold, are within 5e-9 of a trace at tol 1e-7 at the default tol 1e-4 and at --quick's
+#: 1e-3 alike: measured 1.8e-9 ... 3.1e-9 against AUTO at either).
+RTOL = 1e-7
+#: The same for ``--quick`` (its folds are solved tight too: the tolerance its settings meet).
+QUICK_RTOL = 1e-7
+
+
+def rtol_of(cfg: RunConfig) -> float:
+    """The agreement a run is judged at: :data:`QUICK_RTOL` with ``--quick``, else
+    :data:`RTOL`."""
+    return QUICK_RTOL if cfg.quick else RTOL
 
 #: Columns that are empty on the row of a case without folds.
 FOLD_COLUMNS = ("project_lambda0_pN_per_nm", "auto_lambda0_pN_per_nm", "rel_diff",
@@ -59,13 +70,15 @@ def cases(cfg: RunConfig) -> tuple[Case, ...]:
     return (Case(name, base, lo, hi, -1),)
 
 
-def rows(case: Case, check: CrossCheck) -> list[dict]:
+def rows(case: Case, check: CrossCheck, rtol: float = RTOL) -> list[dict]:
     """The table rows of one case (one per fold; one row ``none`` without folds)."""
     b = case.base
     head = {"case": case.name, "model": b.model, parameter("kappa").column: b.kappa,
             parameter("d0").column: b.d0, parameter("coat_area").column: b.coat_area}
     tail = {"project_seconds": check.project_seconds, "auto_seconds": check.auto_seconds,
-            "agrees": check.agrees(RTOL), "project_folds": len(check.project),
+            "project_cpu_seconds": check.project_cpu_seconds,
+            "auto_cpu_seconds": check.auto_cpu_seconds,
+            "agrees": check.agrees(rtol), "project_folds": len(check.project),
             "auto_limit_points": len(check.auto), "lambda0_lo_pN_per_nm": case.lo,
             "lambda0_hi_pN_per_nm": case.hi}
     pairs = list(zip(check.project, check.auto, check.rel_diff, check.length_diff_nm,
@@ -83,17 +96,23 @@ def compute(cfg: RunConfig) -> FigureData:
     if reason:
         raise FigureError(f"AUTO cross-check unavailable: {reason}")
     table, summaries = [], []
+    rtol = rtol_of(cfg)
     for case in cases(cfg):
         check = cross_check(case.base, case.lo, case.hi, cfg.settings)
-        table += rows(case, check)
-        summaries.append({"case": case.name, "agrees": check.agrees(RTOL),
+        table += rows(case, check, rtol)
+        summaries.append({"case": case.name, "agrees": check.agrees(rtol),
                           "project_seconds": check.project_seconds,
                           "auto_seconds": check.auto_seconds,
+                          "project_cpu_seconds": check.project_cpu_seconds,
+                          "auto_cpu_seconds": check.auto_cpu_seconds,
                           "project_folds": len(check.project),
                           "auto_limit_points": len(check.auto),
                           "rel_diff": list(check.rel_diff), "text": check.summary(times=False)})
     df = pd.DataFrame(table)
-    result = {"rtol": RTOL, "agree": all(s["agrees"] for s in summaries), "cases": summaries,
+    why = (f"--quick (tol {cfg.settings.tol:g}): its folds are solved tight at the fold too"
+           if cfg.quick else f"tol {cfg.settings.tol:g}")
+    result = {"rtol": rtol, "rtol_reason": why,
+              "agree": all(s["agrees"] for s in summaries), "cases": summaries,
               "table": table_text(df)}
     return FigureData(df, {"solver": cfg.settings.as_dict(), "result": result})
 
@@ -135,7 +154,9 @@ def report(record: dict) -> str:
     r = record["result"]
     verdict = "all agree" if r["agree"] else "DISAGREE"
     times = "\n".join(f"{c['case']:<22} run time: project {c['project_seconds']:.2f} s, "
-                      f"AUTO {c['auto_seconds']:.2f} s" for c in r["cases"])
+                      f"AUTO {c['auto_seconds']:.2f} s; CPU: project "
+                      f"{c.get('project_cpu_seconds', float('nan')):.2f} s, AUTO "
+                      f"{c.get('auto_cpu_seconds', float('nan')):.2f} s" for c in r["cases"])
     return (f"{r['table']}\n{times}\ncrosscheck: {verdict} to {r['rtol']:g} ({len(r['cases'])} "
             f"cases), {record['seconds']:.1f} s -> {record['outputs']['csv']}")
 
@@ -149,9 +170,10 @@ SPEC = FigureSpec(
             "cases, each with its own model; with any of them: one case, with --model.",
     compute=compute,
     plot=plot,
-    accuracy="measured: lambda0 agrees to <= 1.2e-6 (relative) and the tip height to <= 2e-4 "
-             "nm on every fold of the standard cases at tol 1e-4 (the project's folds are "
-             "accurate to ~2e-6 there).",
+    accuracy="measured: lambda0 agrees to <= 3.1e-9 (relative) and the tip height to <= 1e-4 "
+             "nm on every fold of the standard cases at tol 1e-4 (the project's folds are solved "
+             "tight at the fold: within 5e-9 of a trace at tol 1e-7); judged at 1e-7, also "
+             "with --quick.",
     options=(
         Option("kappa", "float", None, "Bending rigidity (pN nm) of one case [default: the "
                "three standard cases].", bounds=(0.0, None)),

@@ -55,8 +55,8 @@ class CurveAnalysis:
         maxwell: parameter at which the first and last stable branches have equal potential.
         segment: per point, index of the branch segment between folds (0: smallest heights).
         stable: per point, stable by the fold rule (segment 0 stable, each fold flips it).
-        second_variation: per point, smallest eigenvalue of the second variation (NaN where
-            not computed).
+        second_variation: per point, smallest eigenvalue of the second variation where it
+            was computed (:func:`segment_stability`: the ends of each segment), NaN elsewhere.
         n_solves: solves spent in all; seconds: wall time in all.
     """
 
@@ -187,9 +187,9 @@ def analyse(branch: Branch, stability: bool = False, xatol: float = 1e-3) -> Cur
     height), transition, bistable window, Maxwell point and stability of a traced curve.
 
     Stability by the fold rule: the small-height end is stable and each saddle-node fold flips
-    it (``stable``). With ``stability=True`` the smallest eigenvalue of the second variation is
-    computed at every point as an independent check (:meth:`Problem.stability`, given the
-    neighbouring points).
+    it (``stable``). With ``stability=True`` the smallest eigenvalue of the second variation
+    (:meth:`Problem.stability`, given the neighbouring points) is the independent check, at the
+    ends of every segment between folds (:func:`segment_stability`).
     """
     t0 = time.perf_counter()
     n_solves = branch.n_solves
@@ -219,14 +219,45 @@ def analyse(branch: Branch, stability: bool = False, xatol: float = 1e-3) -> Cur
         transition = None
     else:
         transition = steepest_point(branch)
-    second = np.full(heights.size, np.nan)
-    if stability:
-        pts = branch.points
-        for i in range(len(pts)):
-            nb = (pts[max(i - 1, 0)].state, pts[min(i + 1, len(pts) - 1)].state)
-            second[i] = branch.problem.stability(pts[i].state, nb)
+    second = segment_stability(branch, segment, folds) if stability else \
+        np.full(heights.size, np.nan)
     return CurveAnalysis(branch, tuple(folds), transition, bistable, maxwell, segment, stable,
                          second, n_solves, branch.seconds + time.perf_counter() - t0)
+
+
+def segment_stability(branch: Branch, segment: np.ndarray, folds: list[Fold]) -> np.ndarray:
+    """The smallest eigenvalue of the second variation (:meth:`Problem.stability`) where it
+    decides each segment's stability, NaN elsewhere. The second variation can change sign only
+    where it is singular: at a fold, which ends the segment, or at a bifurcation inside it.
+    So it is computed at the first and the last point of every segment (the fold states
+    themselves left out: it vanishes there); where the two ends differ in sign (a bifurcation
+    inside, or a model whose states are not equilibria of the energy), the change is bracketed
+    between two neighbouring points by bisection. Every point then has the sign of the computed
+    points either side of it in its segment."""
+    pts = branch.points
+    second = np.full(len(pts), np.nan)
+    at_fold = {id(f.state) for f in folds}
+
+    def at(i: int) -> float:
+        nb = (pts[max(i - 1, 0)].state, pts[min(i + 1, len(pts) - 1)].state)
+        second[i] = branch.problem.stability(pts[i].state, nb)
+        return second[i]
+
+    for s in np.unique(segment):
+        inside = [i for i in np.flatnonzero(segment == s) if id(pts[i].state) not in at_fold]
+        if not inside:
+            continue
+        lo, hi = 0, len(inside) - 1
+        first = np.sign(at(inside[lo]))
+        if hi == lo or np.sign(at(inside[hi])) == first:
+            continue
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if np.sign(at(inside[mid])) == first:
+                lo = mid
+            else:
+                hi = mid
+    return second
 
 
 def known_folds(problem: Any, folds: tuple[Fold, ...], lo: float, hi: float) -> CurveAnalysis:
