@@ -165,7 +165,7 @@ def plane_boundary(plane: Plane, ys: tuple[float, ...], settings: SolverSettings
     t0 = time.perf_counter()
     try:
         curve = fold_curve(plane.base, plane.x, plane.y, (min(ys), max(ys)), settings,
-                           parameter(plane.x).paper_range)
+                           parameter(plane.x).paper_range, tight=False)  # drawn only
         at = folds_on(curve, ys)
     except SolveError as exc:  # the lines then sweep without knowing their folds
         return {"curve": [], "lines": [[] for _ in ys], "cusps": [], "n_solves": 0,

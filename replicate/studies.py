@@ -93,8 +93,10 @@ def fold_curves(settings: SolverSettings) -> dict[str, FoldCurve]:
     at kappa 42, coat 37,700 nm^2 (``lambda0_d0``) and coat-area folds at kappa 42, lambda0
     0.01 pN/nm (``coat_area_d0``)."""
     var = Params(kappa=42.0, lambda0=0.01, d0=0.015, coat_area=37700.0, model="variational")
-    return {"lambda0_d0": fold_curve(var, "lambda0", "d0", (0.01, 0.02), settings),
-            "coat_area_d0": fold_curve(var, "coat_area", "d0", (0.01, 0.02), settings)}
+    # read where they cross a line, interpolated between points: not solved tight
+    return {"lambda0_d0": fold_curve(var, "lambda0", "d0", (0.01, 0.02), settings, tight=False),
+            "coat_area_d0": fold_curve(var, "coat_area", "d0", (0.01, 0.02), settings,
+                                       tight=False)}
 
 
 def published_cusp(settings: SolverSettings) -> dict[str, Any]:

@@ -216,7 +216,7 @@ def test_fold_pairs(name, request, num_regression):
     num_regression.check(
         {"fold_low": lo, "fold_high": hi, "window": hi - lo,
          "fold1_length_nm": curve.folds[0].height, "fold2_length_nm": curve.folds[1].height},
-        default_tolerance={"rtol": FOLD_RTOL},
+        default_tolerance={"rtol": FOLD_RTOL, "atol": 0.0},
         tolerances={"window": {"atol": 4 * FOLD_ACCURACY * hi},
                     "fold1_length_nm": {"atol": 1e-3}, "fold2_length_nm": {"atol": 1e-3}})
 

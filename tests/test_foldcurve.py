@@ -3,10 +3,10 @@ Fig 8 helper and ``replicate folds`` / ``replicate cusp``.
 
 Measured (tol 1e-4, published model, kappa 168, coat 37,700 nm^2):
 - the fold curve in (lambda0, D0) passes through the folds that the one-parameter trace
-  (membrane.curve: continuation.trace + analyse, Brent-refined) finds: lambda0 agrees to
-  <= 2.3e-6 relative (the traced folds' own accuracy, README), the tip height to < 0.01 nm;
-- the cusp of the lambda0 folds lies at D0 = 0.01545617 1/nm (tol 1e-4: 0.0154561674, tol 1e-5:
-  0.0154561678; from a whole curve through it: 0.0154561758; converged to ~5e-7). The
+  (membrane.curve: continuation.trace + analyse) finds, both solved tight at the fold
+  (foldcurve.refine): lambda0 agrees to 1e-8 relative, the tip height to < 1e-3 nm;
+- the cusp of the lambda0 folds lies at D0 = 0.0154561677 1/nm (solved tight: tol 1e-4
+  0.01545616768, a search at tol 1e-7 0.01545616768, 3e-10 apart). The
   bisection over nine traced curves that it replaces (its regression fixture
   tests/test_continuation/test_cusp_between_non_folding_and_folding_d0.csv: 0.0154550564,
   brentq rtol 1e-5) lies 7.2e-5 below: the root of its fold indicator, a spline slope through
@@ -36,7 +36,7 @@ from replicate.solver import Solution, solve
 
 BASE = Params(kappa=168, coat_area=37700)
 LAMBDA_RANGE = (0.005, 0.1)
-CUSP_D0 = 0.01545617
+CUSP_D0 = 0.0154561677
 COLUMNS = ["fold", *(parameter(p).column for p in NAMES), "length_nm", "energy_pN_nm",
            "radius_nm", "energy_over_kappa", "cusp"]
 
@@ -86,8 +86,8 @@ def test_curve_passes_through_traced_folds(curve, traced, d0):
                           strict=True):
         p = direct[name]
         assert p.value2 == pytest.approx(d0, rel=1e-12)
-        assert p.value1 == pytest.approx(fold.value, rel=1e-5)
-        assert p.length_nm == pytest.approx(fold.height, abs=0.05)
+        assert p.value1 == pytest.approx(fold.value, rel=2e-8)
+        assert p.length_nm == pytest.approx(fold.height, abs=1e-3)
 
 
 def test_folds_along_for_fig8(traced):
@@ -100,7 +100,7 @@ def test_folds_along_for_fig8(traced):
         got, want = along[d0], sorted(traced[d0], key=lambda f: f.height)
         assert [f.kind for f in got] == [f.kind for f in want] == ["min", "max"]
         for f, w in zip(got, want, strict=True):
-            assert f.value == pytest.approx(w.value, rel=1e-5)
+            assert f.value == pytest.approx(w.value, rel=2e-8)
             assert isinstance(f.state, Solution) and f.state.params.d0 == pytest.approx(d0)
             assert f.state.params.lambda0 == pytest.approx(f.value, rel=1e-12)
     fold = along[0.017][0]  # the lower fold, a minimum of lambda0: the dome exists above it
@@ -121,7 +121,7 @@ def test_cusp_between_traces_without_and_with_folds(cusp_curve):
     assert set(t["fold"]) >= {"lower"} and t["cusp"].sum() >= 1
     assert t["d0_per_nm"].min() == pytest.approx(c.value2, rel=1e-12)
     assert t.loc[t["cusp"], "d0_per_nm"].to_numpy() == pytest.approx(c.value2, rel=1e-12)
-    assert c.value2 == pytest.approx(CUSP_D0, rel=1e-6)
+    assert c.value2 == pytest.approx(CUSP_D0, rel=1e-8)
     assert c.rel_error < 1e-6
     below, above = (analyse_curve(BASE.with_(d0=c.value2 * f), "lambda0", *LAMBDA_RANGE)
                     for f in (0.995, 1.005))
@@ -131,7 +131,8 @@ def test_cusp_between_traces_without_and_with_folds(cusp_curve):
 def test_cusp_converged_in_tolerance(cusp_curve):
     tight = find_cusp(BASE, "lambda0", "d0", (0.015, 0.017), SolverSettings(tol=1e-5),
                       p1_range=LAMBDA_RANGE)
-    assert tight.cusp.value2 == pytest.approx(cusp_curve.cusp.value2, rel=1e-6)
+    assert tight.cusp.value2 == pytest.approx(cusp_curve.cusp.value2, rel=1e-8)
+    assert tight.cusp.value1 == pytest.approx(cusp_curve.cusp.value1, rel=1e-7)
     assert tight.cusp.length_nm == pytest.approx(cusp_curve.cusp.length_nm, abs=0.05)
 
 
@@ -158,14 +159,14 @@ def test_lambda_kappa_variational_lines():
     fc = fold_curve(base, "lambda0", "kappa", (21.0, 336.0))
     t = fc.table
     assert set(t["fold"]) == {"lower", "upper"}
-    for name, want in (("lower", 0.043895776), ("upper", 0.048738367)):
+    for name, want in (("lower", 0.0438957867), ("upper", 0.0487383775)):
         g = t[t.fold == name]
         ratio = g["lambda0_pN_per_nm"] / g["kappa_pN_nm"]
         assert np.ptp(ratio) < 1e-15
-        assert ratio.iloc[0] * 168 == pytest.approx(want, rel=2e-5)
+        assert ratio.iloc[0] * 168 == pytest.approx(want, rel=2e-8)
         assert np.ptp(g["length_nm"]) == 0
         at = folds_at(fc, 168.0)[name]
-        assert at.value1 == pytest.approx(want, rel=2e-5)
+        assert at.value1 == pytest.approx(want, rel=2e-8)
         assert at.solution.params.kappa == 168.0
 
 
@@ -207,7 +208,7 @@ def test_whole_curve_through_the_cusp():
     cusp to the end of the range; the cusp row ends both."""
     fc = fold_curve(BASE, "lambda0", "d0", (0.015, 0.020), p1_range=LAMBDA_RANGE)
     c = fc.cusp
-    assert len(fc.cusps) == 1 and c.value2 == pytest.approx(CUSP_D0, rel=1e-6)
+    assert len(fc.cusps) == 1 and c.value2 == pytest.approx(CUSP_D0, rel=1e-8)
     t = fc.table
     assert sorted(t.loc[t["cusp"], "fold"]) == ["lower", "upper"]
     for name in ("lower", "upper"):
@@ -231,7 +232,7 @@ def test_coat_area_fold_curve_through_traced_folds():
     got = along[0.016]
     assert [f.kind for f in got] == [f.kind for f in traced] == ["max", "min"]
     for f, w in zip(got, traced, strict=True):
-        assert f.value == pytest.approx(w.value, rel=1e-5)
-        assert f.height == pytest.approx(w.height, abs=0.05)
+        assert f.value == pytest.approx(w.value, rel=2e-8)
+        assert f.height == pytest.approx(w.height, abs=1e-3)
     assert len(along[0.0147]) == 2  # near the largest coat (62,832 nm^2) of the range
     assert along[0.012] == []  # the folds have left the coat-area range

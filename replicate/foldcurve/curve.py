@@ -17,6 +17,7 @@ from ..parameters import NAMES, columns, parameter, value_range
 from ..solver import Solution, SolveError, SolverSettings
 from .cusp import CuspPoint, refine_cusp
 from .points import FoldPoint, Pair, start_folds
+from .refine import tightened_point
 from .trace import PASSED_CUSP, TraceSettings, p2_turns, progress_line, trace_piece
 
 #: Columns of :attr:`FoldCurve.table` besides the four parameter columns.
@@ -132,9 +133,13 @@ def fold_curve(
     start: float | None = None,
     trace: TraceSettings | None = None,
     until_cusp: bool = False,
+    tight: bool = True,
 ) -> FoldCurve:
     """The fold curve (phase boundary) of the curves in ``p1`` as ``p2`` varies over
-    ``p2_range``, by continuation of the extended BVP (module docstring).
+    ``p2_range``, by continuation of the extended BVP (module docstring), every point solved
+    tight at the end (:func:`replicate.foldcurve.refine.tightened_point`: p1 within 1e-8 of
+    the fold's at that p2) unless ``tight`` is False (then to ~1e-6 at tol 1e-4: curves that
+    are only drawn or interpolated).
 
     Parameters
     ----------
@@ -164,6 +169,8 @@ def fold_curve(
     until_cusp : bool
         Stop at the first cusp (:func:`find_cusp`): only the part of the curve from the start
         to the cusp is traced.
+    tight : bool
+        Solve every point of the table tight (the cusp always is, :func:`refine_cusp`).
 
     Returns
     -------
@@ -225,6 +232,7 @@ def fold_curve(
         if until_cusp and any(r.endswith(PASSED_CUSP) for r in reasons):
             break
     rows, points, cusps = [], [], []
+    loose = 0
     for piece, on in pieces:
         turns = [i for i in range(1, len(piece) - 1) if p2_turns(piece[i - 1:i + 2])]
         found = []
@@ -236,10 +244,19 @@ def fold_curve(
         at_cusp = {id(c.point) for _, c in found}
         for name, side in _sides(piece, found, {names[j]: starts[j] for j in on}, names):
             for p in side:
+                if tight and id(p) not in at_cusp:
+                    try:
+                        p = tightened_point(pair, p)
+                        n_solves += 1
+                    except SolveError:
+                        loose += 1
                 rows.append(_row(name, p.solution, id(p) in at_cusp))
                 points.append(p)
     table = pd.DataFrame(rows) if rows else _empty_table()
     msg = f"started from the folds at {p2} = {start:g}; " + "; ".join(reasons)
+    if tight:
+        msg += ("; every point solved tight at its tip height" if not loose else
+                f"; {loose} of {len(rows)} points not solved tight (their tight solve failed)")
     return FoldCurve(p1, p2, (lo, hi), base, table, tuple(cusps), time.perf_counter() - t0,
                      time.process_time() - c0, n_solves, msg, tuple(points), tuple(p1_range))
 
@@ -294,8 +311,10 @@ def find_cusp(
 ) -> FoldCurve:
     """The cusp of the folds in ``p1`` as ``p2`` varies over ``p2_range``: :func:`fold_curve`
     with ``until_cusp=True`` (only the part of the curve from the start to the first cusp is
-    traced). Its ``.cusp`` is the answer, ``None`` (with a ``message``) if there is none."""
-    return fold_curve(base, p1, p2, p2_range, settings, p1_range, start, until_cusp=True)
+    traced, its points not solved tight). Its ``.cusp`` is the answer, solved tight
+    (within 1e-8), ``None`` (with a ``message``) if there is none."""
+    return fold_curve(base, p1, p2, p2_range, settings, p1_range, start, until_cusp=True,
+                      tight=False)
 
 
 def fold_lines(
@@ -329,6 +348,8 @@ def fold_lines(
     search = (lam_lo * k_b / r2, lam_hi * k_b / r2)  # lambda0 at base.kappa
     pair = Pair(base, "lambda0", "d0", settings)
     starts, n_solves, why = start_folds(pair, base.d0, search)
+    starts = [tightened_point(pair, f) for f in starts]
+    n_solves += len(starts)
     rows, points = [], []
     names = fold_names(len(starts))
     for name, f in zip(names, starts, strict=True):

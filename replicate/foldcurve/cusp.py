@@ -12,6 +12,7 @@ import numpy as np
 
 from ..solver import SolveError
 from .points import FoldPoint, Pair, at_height
+from .refine import tightened_at_height
 from .trace import TraceSettings
 
 
@@ -48,6 +49,37 @@ def _vertex(pts: Sequence[FoldPoint]) -> tuple[float, float]:
     return float(h.mean() - c1 / (2 * c2)), float(2 * c2)
 
 
+#: Half width (nm) of the three tight solves around the cusp whose parabola places it:
+#: small enough that p2(l) is a parabola there (at 0.5 nm its quartic terms moved the vertex
+#: by 0.014 nm, 1e-7 in p2), wide enough for the tight solves' noise (~1e-10 of p2).
+TIGHT_SPAN_NM = 0.05
+
+
+def _tight_vertex(pair: Pair, near: FoldPoint, rounds: int = 3
+                  ) -> tuple[FoldPoint, float, float, int]:
+    """The cusp solved tight. p2 along the fold curve is flat there (its curvature is ~9e-4
+    of p2 per nm^2), so the vertex of the parabola through points at the solver's tolerance
+    (noise ~1e-7 of p2) is uncertain by ~0.02 nm, which is 1e-7 in p2. Three tight solves
+    (:func:`replicate.foldcurve.refine.tightened_at_height`) at the vertex and
+    :data:`TIGHT_SPAN_NM` either side place it to ~1e-5 nm (recentred while it moves by more
+    than the span, at most ``rounds`` times), and a fourth solves it there. Returns that
+    point, the vertex's last move (nm), the curvature d2 p2 / dl2 and the solves made."""
+    h0, centre = near.length_nm, near
+    vertex, curv, n = h0, 0.0, 1
+    for _ in range(rounds):
+        three = [tightened_at_height(pair, centre, h0 + k * TIGHT_SPAN_NM) for k in (-1, 0, 1)]
+        n += 3
+        vertex, curv = _vertex(three)
+        if not math.isfinite(vertex) or abs(vertex - h0) > 10 * TIGHT_SPAN_NM:
+            vertex = h0  # no parabola here: keep the centre
+            break
+        centre = three[1]
+        if abs(vertex - h0) <= TIGHT_SPAN_NM:
+            break
+        h0 = vertex
+    return tightened_at_height(pair, centre, vertex), abs(vertex - h0), curv, n
+
+
 def refine_cusp(pair: Pair, piece: list[FoldPoint], i: int, ctl: TraceSettings,
                  max_iter: int = 12) -> tuple[CuspPoint, int]:
     """Refine the extremum of p2 next to point ``i`` of a traced piece by successive parabolic
@@ -75,6 +107,11 @@ def refine_cusp(pair: Pair, piece: list[FoldPoint], i: int, ctl: TraceSettings,
         if step < ctl.cusp_xatol_nm:
             break
     best = min(cand, key=lambda p: sign * p.value2)
+    try:
+        best, step, curv, k = _tight_vertex(pair, best)
+        n += k
+    except SolveError:
+        pass
     s = best.solution
     rel = 0.5 * abs(curv) * step**2 / abs(best.value2) if math.isfinite(step) else math.inf
     return CuspPoint(best.value1, best.value2, s.length_nm, s.energy_pN_nm, s.radius_nm,

@@ -13,12 +13,15 @@ from ..parameters import parameter
 from ..solver import Solution, SolverSettings, solve_controlled
 from .curve import FoldCurve, fold_curve, fold_names, on_line
 from .points import FoldPoint, Pair, fold_at_value, start_folds
+from .refine import tightened_point
 
 
-def folds_at(curve: FoldCurve, value2: float) -> dict[str, FoldPoint]:
+def folds_at(curve: FoldCurve, value2: float, tight: bool = True) -> dict[str, FoldPoint]:
     """The folds of ``curve`` at ``p2 = value2`` (physical units), each solved exactly (13-BC
-    extended BVP, p1 unknown) from the two traced points of its fold that bracket the value;
-    on the lines of the (lambda0, kappa) plane the state of the line, rescaled.
+    extended BVP, p1 unknown) from the two traced points of its fold that bracket the value,
+    then solved tight (:func:`replicate.foldcurve.refine.tightened_point`: within 1e-8) unless
+    ``tight`` is False; on the lines of the (lambda0, kappa) plane the state of the line,
+    rescaled.
 
     Returns ``{fold name: FoldPoint}`` for every fold of the curve that crosses the value (for
     a fold that crosses it more than once, the crossing nearest the start of its rows); empty
@@ -39,6 +42,8 @@ def folds_at(curve: FoldCurve, value2: float) -> dict[str, FoldPoint]:
                     else (q, p)
                 out[name] = near if near.value2 == value2 else \
                     fold_at_value(pair, value2, near, other)
+                if tight:
+                    out[name] = tightened_point(pair, out[name])
                 break
     return out
 
@@ -93,6 +98,7 @@ def folds_along(base: Params, p1: str, p2: str, values2: Sequence[float],
     if lo == hi:  # one value: the folds of the curve there
         pair = Pair(base, p1, p2, settings or SolverSettings())
         found, _, _ = start_folds(pair, lo, box)
+        found = [tightened_point(pair, f) for f in found]
         named = dict(zip(fold_names(len(found)), found, strict=True))
         return {v: _as_folds(named, p1, box) for v in values}
     return folds_on(fold_curve(base, p1, p2, (lo, hi), settings, box), values)

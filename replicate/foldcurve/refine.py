@@ -24,7 +24,7 @@ from ..continuation import Point
 from ..model import Params
 from ..parameters import NAMES, parameter
 from ..solver import Guess, Solution, SolverSettings, solve_controlled
-from .points import Pair, fold_from_points
+from .points import FoldPoint, Pair, fold_from_points, solve_point
 
 #: Collocation tolerance of the tight solve at a fold (the run's own, if tighter).
 FOLD_TOL = 1e-6
@@ -65,3 +65,26 @@ def fold_of_trace(base: Params, param: str, settings: SolverSettings,
     :func:`tightened`. Raises SolveError."""
     loose = fold_from_points(single_pair(base, param, settings), points)
     return tightened(loose.solution, param, settings)
+
+
+def tightened_point(pair: Pair, point: FoldPoint) -> FoldPoint:
+    """A point of a fold curve with its state and p1 solved tight (:func:`tightened`, p2 held
+    at the point's value; the point itself if it is already); its curve coordinates,
+    extended solve and null vector (read on the new mesh) stay those it was continued with."""
+    if point.solution.settings == fold_settings(pair.settings):
+        return point
+    sol = tightened(point.solution, pair.p1, pair.settings)
+    return replace(point, value1=pair.q1.value(sol.params), solution=sol,
+                   null=point.on_mesh(sol.a)[1])
+
+
+def tightened_at_height(pair: Pair, point: FoldPoint, height_nm: float) -> FoldPoint:
+    """The point of the fold curve at tip height ``height_nm`` (p1 and p2 unknown, the
+    extended BVP with 14 conditions) solved tight (:func:`fold_settings`), from ``point`` on
+    its mesh refined :data:`FOLD_REFINE` times (a point of the curve within a few tenths of
+    a nm). Raises SolveError."""
+    a = refined_mesh(point.solution.a, FOLD_REFINE)
+    y, v = point.on_mesh(a)
+    tight = replace(pair, settings=fold_settings(pair.settings), thin_above=0)
+    return solve_point(tight, point.solution.dimensionless, (pair.u1, pair.u2), a, y, v,
+                       point.solution.params, height=height_nm / pair.base.r0)
