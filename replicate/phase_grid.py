@@ -3,14 +3,15 @@ the checks of a cached record and the cache key.
 
 Every row of a plane's grid (fixed y parameter) is one *grid line* (:class:`Line`): a natural
 sweep (:func:`replicate.membrane.natural_sweep`) along x in the paper's direction, knowing the
-line's folds (values and tip heights) and nothing else: past a fold the sweep jumps at once,
-landing on the branch beyond by marching in tip height across the fold
-(:func:`replicate.continuation.sweep.land_across`), and a warm step that converged onto the
-unstable branch is re-solved on the stable one. A point that cannot be solved is recorded as
-failed and the sweep goes on cold from the next one. The folds come from the plane's phase
-boundary (:func:`plane_boundary`): two-parameter fold continuation
-(:func:`replicate.foldcurve.fold_curve`) with the folds solved exactly at each line's y
-(:func:`replicate.foldcurve.folds_on`).
+line's folds (values, tip heights and the fold states, kept thinned in the boundary record)
+and nothing else: past a fold the sweep jumps at once, landing on the branch beyond from the
+state beside the fold that ends it (:func:`replicate.continuation.sweep.nearest_on`; by
+marching in tip height across the fold, :func:`replicate.continuation.sweep.land_across`,
+only if that fails), and a warm step that converged onto the unstable branch is re-solved on
+the stable one. A point that cannot be solved is recorded as failed and the sweep goes on cold
+from the next one. The folds come from the plane's phase boundary (:func:`plane_boundary`):
+two-parameter fold continuation (:func:`replicate.foldcurve.fold_curve`) with the folds solved
+exactly at each line's y (:func:`replicate.foldcurve.folds_on`, to 1e-8).
 
 Lines and boundaries are independent tasks for :func:`replicate.parallel.run_tasks`; each
 record is cached under a key that hashes the task's parameters, the solver settings, the model
@@ -36,11 +37,11 @@ from .membrane import natural_sweep
 from .model import Params
 from .parallel import DASK_TIMEOUT, RunReport, Task, run_tasks, task_key
 from .parameters import columns, parameter
-from .solver import Solution, SolveError, SolverSettings
+from .solver import Guess, Solution, SolveError, SolverSettings
 
 #: Bump when the line computation or its record changes in a way the core-source digest does
-#: not see (6: folds from fold continuation, no traces).
-LINE_VERSION = 6
+#: not see (6: folds from fold continuation, no traces; 7: the folds' states).
+LINE_VERSION = 7
 #: Sweep steps are halved on failure down to this fraction of a grid step (then cold restart).
 MIN_STEP_FRACTION = 1.0 / 64
 
@@ -100,6 +101,10 @@ class Line:
     settings: SolverSettings
     #: the line's folds (value of ``param``, tip height nm, ``min``/``max``), by tip height
     folds: tuple[tuple[float, float, str], ...] = ()
+    #: per fold, its state from the fold curve as (area mesh, state) on a thinned mesh, or
+    #: None (:func:`fold_state_record`): the sweep lands beyond a fold from beside it instead
+    #: of marching across it (not in :meth:`describe`; its digest is in the task key)
+    fold_states: tuple[tuple[np.ndarray, np.ndarray] | None, ...] = ()
 
     @property
     def name(self) -> str:
@@ -111,8 +116,20 @@ class Line:
 
     @property
     def known_folds(self) -> tuple[Fold, ...]:
-        """The line's folds as :class:`replicate.continuation.Fold` (no states)."""
-        return tuple(Fold(v, h, k, None) for v, h, k in self.folds)
+        """The line's folds as :class:`replicate.continuation.Fold`, each with its state (a
+        warm start, :class:`~replicate.solver.Guess`) where the fold curve gave one."""
+        states = self.fold_states or (None,) * len(self.folds)
+        return tuple(Fold(v, h, k, None if st is None else
+                          Guess(self.base.with_(**{self.param: v}), st[0], st[1]))
+                     for (v, h, k), st in zip(self.folds, states, strict=True))
+
+    def states_digest(self) -> str:
+        """Hash of :attr:`fold_states` (part of the line's cache key)."""
+        h = hashlib.sha256()
+        for st in self.fold_states:
+            for arr in st or ():
+                h.update(np.ascontiguousarray(arr, float).tobytes())
+        return h.hexdigest()[:16]
 
     def describe(self) -> dict[str, Any]:
         return {"plane": self.plane, "index": self.index, "base": self.base.as_dict(),
@@ -168,15 +185,48 @@ def plane_boundary(plane: Plane, ys: tuple[float, ...], settings: SolverSettings
                            parameter(plane.x).paper_range, tight=False)  # drawn only
         at = folds_on(curve, ys)
     except SolveError as exc:  # the lines then sweep without knowing their folds
-        return {"curve": [], "lines": [[] for _ in ys], "cusps": [], "n_solves": 0,
+        return {"curve": [], "lines": [[] for _ in ys], "states": [[] for _ in ys],
+                "cusps": [], "n_solves": 0,
                 "message": f"fold continuation failed: {exc.reason}",
                 "seconds": time.perf_counter() - t0}
     return {"curve": output._jsonable(curve.table.to_dict("records")),
             "lines": [[[f.value, f.height, f.kind] for f in at[float(y)]] for y in ys],
+            "states": [[fold_state_record(f.state) for f in at[float(y)]] for y in ys],
             "cusps": [{"x": c.value1, "y": c.value2, "length_nm": c.length_nm}
                       for c in curve.cusps],
             "message": curve.message, "n_solves": int(curve.n_solves),
             "seconds": time.perf_counter() - t0}
+
+
+#: A fold state kept in a boundary record has at most this many nodes (a warm start only).
+STATE_NODES = 800
+
+
+def fold_state_record(sol: Solution) -> dict[str, list]:
+    """A fold's state as JSON: mesh ``a`` and state ``y`` (6 rows) on every k-th node (the
+    last kept) so that at most :data:`STATE_NODES` remain, to 10 significant digits."""
+    k = max(1, -(-sol.n_nodes // STATE_NODES))
+    idx = np.unique(np.append(np.arange(0, sol.n_nodes, k), sol.n_nodes - 1))
+
+    def short(v: np.ndarray) -> list[float]:
+        return [float(f"{x:.10g}") for x in v]
+
+    return {"a": short(sol.a[idx]), "y": [short(row) for row in sol.y[:, idx]]}
+
+
+def _state_problem(st: Any) -> str:
+    """What is wrong with a fold state record ("" if nothing)."""
+    if not isinstance(st, dict):
+        return "not a record"
+    a, y = st.get("a"), st.get("y")
+    if not (isinstance(a, list) and len(a) >= 10 and isinstance(y, list) and len(y) == 6
+            and all(isinstance(row, list) and len(row) == len(a) for row in y)):
+        return "malformed"
+    if not all(_number(x) for x in a) or not all(_number(x) for row in y for x in row):
+        return "not finite"
+    if any(b <= c for b, c in zip(a[1:], a[:-1], strict=True)) or min(y[0]) <= 0:
+        return "not a mesh and a state"
+    return ""
 
 
 def boundary_problem(task: Task, result: dict[str, Any]) -> str:
@@ -190,6 +240,14 @@ def boundary_problem(task: Task, result: dict[str, Any]) -> str:
                 isinstance(f, list) and len(f) == 3 and _number(f[0], 0.0) and _number(f[1])
                 and f[2] in ("min", "max") for f in folds)):
             return "malformed folds"
+    states = result.get("states")
+    if not (isinstance(states, list) and len(states) == len(ys)
+            and all(isinstance(st, list) and len(st) == len(f)
+                    for st, f in zip(states, lines, strict=True))):
+        return "fold states missing"
+    why = next((w for st in states for w in map(_state_problem, st) if w), "")
+    if why:
+        return f"fold state {why}"
     if not (isinstance(curve, list) and all(isinstance(r, dict) for r in curve)):
         return "malformed fold curve"
     if not (isinstance(result.get("message"), str) and isinstance(result.get("cusps"), list)
@@ -295,8 +353,11 @@ def lines_of(plane: Plane, n: int, settings: SolverSettings,
     ``boundary`` record (:func:`plane_boundary`) when given."""
     xs = tuple(float(v) for v in plane.x_values(n))
     folds = boundary["lines"] if boundary else [[] for _ in range(n)]
+    states = boundary["states"] if boundary else [[None] * len(f) for f in folds]
     return [Line(plane.name, i, plane.base.with_(**{plane.y: float(y)}), plane.x, xs, settings,
-                 tuple(tuple(f) for f in folds[i]))
+                 tuple(tuple(f) for f in folds[i]),
+                 tuple(None if st is None else (np.array(st["a"]), np.array(st["y"]))
+                       for st in states[i]))
             for i, y in enumerate(plane.y_values(n))]
 
 
@@ -308,7 +369,8 @@ def lines_with_folds(plane: Plane, n: int, settings: SolverSettings) -> list[Lin
 
 def tasks_of(lines: list[Line]) -> list[Task]:
     digest = core_digest()
-    return [Task(ln.name, (ln,), task_key(LINE_VERSION, digest, ln.describe())) for ln in lines]
+    return [Task(ln.name, (ln,), task_key(LINE_VERSION, digest, ln.describe(),
+                                          ln.states_digest())) for ln in lines]
 
 
 def run_lines(lines: list[Line], cache_dir: Path, workers: int | None = None,

@@ -449,7 +449,7 @@ def collocate(fun, bc, t: np.ndarray, y: np.ndarray, p, fun_jac, bc_jac,
               settings: SolverSettings, who, max_nodes: int | None = None):
     """The one checked solve_bvp call, for any first-order system in t (the membrane BVP of
     :class:`BVP` and its extensions, e.g. the 12-state fold system of
-    :mod:`replicate.foldcurve`): the divergence and wall-time watch on every evaluated state,
+    :mod:`replicate.foldcurve`): the divergence, stall and wall-time watch on every evaluated state,
     then solver status, finite values, r > 0 (state 0), collocation residual <= tol and
     boundary residual <= bc_tol.
 
@@ -465,11 +465,13 @@ def collocate(fun, bc, t: np.ndarray, y: np.ndarray, p, fun_jac, bc_jac,
     Raises:
         SolveError: the solve failed (TimeLimit when ``max_seconds`` was hit).
     """
-    watch = _Watch(settings.max_seconds)
+    watch = _Watch(settings.max_seconds, settings.tol)
 
     def watched(x, yy, *pp):
         watch(yy)
-        return fun(x, yy, *pp)
+        out = fun(x, yy, *pp)
+        watch.seen(x, yy, out)
+        return out
 
     def named(pp) -> Params:
         return who(pp) if callable(who) else who
@@ -549,14 +551,57 @@ class TimeLimit(SolveError):
     """The wall-time cap ``SolverSettings.max_seconds`` was exceeded."""
 
 
-class _Watch:
-    """Called with every state solve_bvp evaluates; raises :class:`_Abort` on divergence or
-    when the wall-time cap ``max_seconds`` is exceeded."""
+#: A Newton iteration on a refined mesh (solve_bvp's second mesh or later) whose collocation
+#: residual has not halved (STALL_FACTOR) in STALL_EVALUATIONS trial states while it stays
+#: above STALL_FLOOR x tol is abandoned: the step is going to fail. On the first mesh a
+#: stalling Newton is normal (the mesh refinement then converges), on the refined ones the
+#: iterations of a converging solve fall within a few trials. Measured on Figs 5 and 7 (817
+#: solves): 48 of the 49 failing ones are stopped, saving ~40 % of their CPU, and 3 solves that
+#: would have converged are stopped too (their step is then halved).
+STALL_EVALUATIONS = 6
+STALL_FACTOR = 2.0
+STALL_FLOOR = 10.0
 
-    def __init__(self, max_seconds: float | None):
+
+class _Watch:
+    """Called with every state solve_bvp evaluates; raises :class:`_Abort` on divergence, a
+    Newton iteration that stalls on a refined mesh (:meth:`seen`) or when the wall-time cap
+    ``max_seconds`` is exceeded."""
+
+    def __init__(self, max_seconds: float | None, tol: float | None = None):
         self.start = time.perf_counter()
         self.max_seconds = max_seconds
         self.big = 0
+        self.tol = tol
+        self.last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.mesh, self.meshes, self.best, self.since = 0, 0, math.inf, 0
+
+    def seen(self, x: np.ndarray, y: np.ndarray, f: np.ndarray) -> None:
+        """After an evaluation f = fun(x, y): where x are the midpoints of the nodes of the
+        evaluation before, the collocation residual of that trial state (solve_bvp's, relative
+        to h (1 + |f_middle|), the measure of its Newton stopping rule) is tracked per mesh."""
+        last, self.last = self.last, (x, y, f)
+        if self.tol is None or last is None or last[0].size != x.size + 1:
+            return
+        x0, y0, f0 = last
+        h = np.diff(x0)
+        if not np.array_equal(x, x0[:-1] + 0.5 * h):
+            return
+        col = y0[:, 1:] - y0[:, :-1] - h / 6.0 * (f0[:, :-1] + f0[:, 1:] + 4.0 * f)
+        rho = float(np.max(np.abs(col) / (h * (1.0 + np.abs(f)))))
+        if x0.size != self.mesh:  # a new mesh: its first state is the interpolated start
+            self.mesh, self.best, self.since = x0.size, math.inf, 0
+            self.meshes += 1
+            return
+        if self.meshes < 2:
+            return
+        if rho < self.best / STALL_FACTOR:
+            self.best, self.since = rho, 0
+            return
+        self.since += 1
+        if self.since >= STALL_EVALUATIONS and self.best > STALL_FLOOR * self.tol:
+            raise _Abort(f"the Newton iteration stalled on a refined mesh of {x0.size} nodes "
+                         f"(residual {self.best / self.tol:.0f} x tol)")
 
     def __call__(self, y: np.ndarray) -> None:
         self.big = 0 if np.all(np.abs(y) < DIVERGED) else self.big + 1  # NaN counts as big

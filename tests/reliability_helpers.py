@@ -22,8 +22,8 @@ def synthetic_line(line: phase_grid.Line) -> dict[str, Any]:
 
 def synthetic_boundary(ys: tuple[float, ...]) -> dict[str, Any]:
     """A record of the schema of :func:`replicate.phase_grid.plane_boundary`: no fold."""
-    return {"curve": [], "lines": [[] for _ in ys], "cusps": [], "n_solves": 0,
-            "message": "test: no fold", "seconds": 0.1}
+    return {"curve": [], "lines": [[] for _ in ys], "states": [[] for _ in ys], "cusps": [],
+            "n_solves": 0, "message": "test: no fold", "seconds": 0.1}
 
 
 def slow_line(line: phase_grid.Line) -> dict[str, Any]:

@@ -138,51 +138,61 @@ def stable_segments(curve: CurveAnalysis) -> list[int]:
 
 def nearest_on(curve: CurveAnalysis, value: float, segments: list[int]) -> Any:
     """The known state nearest in value to ``value`` on the given segments: the traced points
-    there and the fold states that end them, leaving out the fold states when there is another
-    (a natural solve started exactly at a fold meets a singular Jacobian); None if none."""
+    there, else a state :data:`FOLD_MARGIN` off a fold that ends one of them, on its side
+    (solved in height from the fold's state: a natural solve started exactly at a fold meets
+    a singular Jacobian); None if there is neither."""
     cands = [p for p, s in zip(curve.branch.points, curve.segment, strict=True) if s in segments]
     inner = [p for p in cands if min(abs(p.height - f.height) for f in curve.folds) > 1e-6]
-    ends = [f for k, f in enumerate(curve.folds)
-            if (k in segments or k + 1 in segments) and f.state is not None]
     if inner:
         return min(inner, key=lambda p: abs(p.value - value)).state
+    ends = [(k, f) for k, f in enumerate(curve.folds)
+            if (k in segments or k + 1 in segments) and f.state is not None]
     if ends:
-        return min(ends, key=lambda f: abs(f.value - value)).state
+        k, f = min(ends, key=lambda kf: abs(kf[1].value - value))
+        side = FOLD_MARGIN if k + 1 in segments else -FOLD_MARGIN  # fold k ends segments k, k+1
+        try:
+            return curve.problem.solve_at_height(f.height + side, f.state)
+        except curve.problem.errors:
+            return f.state
     return min(cands, key=lambda p: abs(p.value - value)).state if cands else None
 
 
 def jump(problem: Problem, current: Any, target: float, curve: CurveAnalysis | None) -> Any:
     """The state at ``target`` once the branch of ``current`` has ended at a fold: warm from
     the nearest known state of another stable branch of ``curve`` (the branch that still
-    exists there); where the curve knows only its folds, by marching along it in height from
-    ``current`` across the fold (:func:`land_across`); else a cold solve."""
-    land = None
+    exists there: a traced point, solved at ``target`` from it; where the curve knows only its
+    folds, a state beside the fold that ends that branch, marched from along it in height to
+    ``target``, :func:`land_across`); where the curve knows neither, or that fails, by
+    marching along it in height from ``current`` across the fold; else a cold solve."""
     if curve is not None:
         here = segment_at(curve.folds, problem.height(current))
         land = nearest_on(curve, target, [s for s in stable_segments(curve) if s != here])
         if land is not None:
             try:
-                return problem.solve(target, land)
+                if curve.branch.points:
+                    return problem.solve(target, land)
+                on = segment_at(curve.folds, problem.height(land))
+                return land_across(problem, land, target, curve, onto={on})
             except problem.errors:
                 pass
-    if land is None:
-        try:
-            return land_across(problem, current, target, curve)
-        except problem.errors:
-            pass
+    try:
+        return land_across(problem, current, target, curve)
+    except problem.errors:
+        pass
     return problem.solve(target)
 
 
 def land_across(problem: Problem, current: Any, target: float,
                 curve: CurveAnalysis | None = None, step: float = 4.0, max_step: float = 6.0,
-                max_points: int = 200) -> Any:
+                max_points: int = 200, onto: set[int] | None = None) -> Any:
     """The state at parameter ``target`` on the next stable branch beyond the fold that ends the
     branch of ``current``: march along the curve in height from ``current`` towards that fold
     (height control passes it), through the unstable branch, until the parameter is past
-    ``target`` (on a stable segment, when the folds of ``curve`` are known); that bracketing
-    state warm-starts the natural solve at ``target``. Without a curve the branch of
-    ``current`` is taken to be an end of an S-shaped curve (the dome or the tube branch), where
-    the first crossing of ``target`` is on the other stable branch."""
+    ``target`` (on a stable segment, when the folds of ``curve`` are known; on one of the
+    segments ``onto`` when given: ``{the segment of current}`` marches along its own branch);
+    that bracketing state warm-starts the natural solve at ``target``. Without a curve the
+    branch of ``current`` is taken to be an end of an S-shaped curve (the dome or the tube
+    branch), where the first crossing of ``target`` is on the other stable branch."""
     folds = curve.folds if curve is not None else ()
     here = segment_at(folds, problem.height(current))
     gap = 1.0 if target > problem.value(current) else -1.0
@@ -190,7 +200,7 @@ def land_across(problem: Problem, current: Any, target: float,
     # turns at every fold (the tube end of an S-curve moves the same way as the dome end): go
     # up if that is towards the target, else down
     up = -problem.dome_side * (-1) ** here == gap
-    stable = set(range(0, len(folds) + 1, 2)) - {here}
+    stable = onto if onto is not None else set(range(0, len(folds) + 1, 2)) - {here}
 
     def past(p) -> bool:
         return gap * (p.value - target) >= 0 and (not folds
