@@ -315,9 +315,15 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
 
 @cli.command("all", short_help="Every figure and the ledger, then a table of run times")
 @functools.partial(common_options, model_default=None)
-def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
-    """Every figure in order (in a terminal: which one of how many, and what it is doing),
-    then a table of run times."""
+@click.option("--workers", type=Number(1, 64, integer=True), default=None,
+              help="Processes the figures run on (default: the CPUs this process may use; 1: "
+                   "one after another in this process).")
+def all_cmd(model, quick, tol, out, replot_only, quiet, verbose, workers) -> None:
+    """Every figure and the ledger (in a terminal: how many are done, and what is left), on
+    every core: the figures and the ledger's own computations as independent jobs, the ledger
+    last (replicate.batch); then a table of run times."""
+    from .batch import run_all
+    from .parallel import default_workers
     from .registry import registry
 
     specs = registry()
@@ -326,19 +332,25 @@ def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
     times = []
     t0 = time.perf_counter()
     with progress.stage("replicate all", total=len(specs), unit="figure") as line:
-        for spec in specs:
-            line.show(spec.name)
-            if replot_only:
+        if replot_only:
+            for spec in specs:
+                line.show(spec.name)
                 started = time.perf_counter()
                 replot(spec, out, spec.name)
                 times.append((spec.name, time.perf_counter() - started))
-            else:
-                cfg = run_config(model or spec.default_model, quick, tol,
-                                 {o.name: o.default for o in spec.options}, shown)
-                record = run_figure(spec, cfg, out, command=f"replicate all ({spec.name})")
+                line.advance(now=spec.name)
+        else:
+            configs = {s.name: run_config(model or s.default_model, quick, tol,
+                                          {o.name: o.default for o in s.options}, shown)
+                       for s in specs}
+
+            def done(name: str, record: dict) -> None:
                 echo_warnings(record)
-                times.append((spec.name, record["seconds"]))
-            line.advance(now=spec.name)
+                line.advance(now=name)
+
+            for name, record in run_all(specs, configs, out, workers or default_workers(),
+                                        done):
+                times.append((name, record["seconds"]))
     width = max((len(n) for n, _ in times), default=6)
     click.echo(f"{'figure':<{width}}  seconds")
     for name, seconds in times:

@@ -298,13 +298,19 @@ def zeros_of(family: PullFamily, points: Sequence[Solution], known: Sequence[flo
 
 
 def gauss_integral_pN_nm(family: PullFamily, a: Solution, b: Solution, n: int = 12) -> float:
-    """int_a^b f dl (pN nm) by n-point Gauss-Legendre quadrature in l; each node is a
-    force-controlled solve warm-started from the nearer end (f(l) is smooth between zeros)."""
+    """int_a^b f dl (pN nm) by n-point Gauss-Legendre quadrature in l (f(l) is smooth between
+    zeros); each node is a force-controlled solve warm-started from the nearest of the ends and
+    the nodes solved before it, visited from ``a`` to ``b`` (a node's neighbour is a few nm
+    away, an end up to half the interval)."""
     x, w = np.polynomial.legendre.leggauss(n)
     la, lb = a.length_nm, b.length_nm
     mid, half = 0.5 * (la + lb), 0.5 * (lb - la)
-    total = sum(wi * force_pN(family.near(mid + half * xi, [a, b]))
-                for xi, wi in zip(x, w, strict=True))
+    known = [a, b]
+    total = 0.0
+    for xi, wi in zip(x, w, strict=True):  # x increases: from a to b
+        s = family.near(mid + half * xi, known)
+        known.append(s)
+        total += wi * force_pN(s)
     return float(half * total)
 
 
@@ -356,13 +362,13 @@ def barrier_from_zeros(family: PullFamily, zeros: Sequence[Zero], n_gauss: int =
 
 
 def family_zeros(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | None = None,
-                 rtol: float = 1e-10) -> list[Solution]:
+                 rtol: float = 1e-10, xtol_nm: float = 1e-12) -> list[Solution]:
     """Free states at ``lambda0`` (pN/nm) on a traced lambda0 curve (:func:`membrane.curve`):
     the tip heights where lambda0(l) crosses ``lambda0``, refined by Brent's method on the
     tip-height-controlled problem with the tension solved for (the curve's own family, with
     ``settings`` when given). This is the lambda0 family, independent of the force-controlled
     solve. A bracket whose re-solved ends lose the sign change (within solver accuracy of a
-    fold) is skipped."""
+    fold) is skipped. Brent stops at ``xtol_nm`` + ``rtol`` x l in the tip height."""
     family = curve.problem
     if getattr(family, "param", None) != "lambda0":
         raise ValueError("family_zeros needs a curve traced in lambda0")
@@ -382,11 +388,16 @@ def family_zeros(curve: CurveAnalysis, lambda0: float, settings: SolverSettings 
             return s.params.lambda0 - lambda0
 
         try:
-            root = brentq(g, p0.height, p1.height, xtol=1e-12, rtol=rtol)
+            root = brentq(g, p0.height, p1.height, xtol=xtol_nm, rtol=rtol)
         except ValueError:  # next to a fold the re-solved ends can lose the sign change
             continue
         out.append(cache.get(root) or family.solve_at_height(root, warm_start(p0.state)))
     return out
+
+
+#: Tip-height accuracy (nm) of the free states that centre the brackets of the zeros of f in
+#: :func:`barrier_at` (the brackets are min(1e-3 l, 0.3 x the gap to the next zero) wide).
+BRACKET_XTOL_NM = 1e-3
 
 
 def barrier_at(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | None = None,
@@ -402,7 +413,8 @@ def barrier_at(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | 
     """
     settings = settings or curve.problem.settings
     family = PullFamily(curve.problem.base.with_(lambda0=lambda0), settings, edge)
-    free = family_zeros(curve, lambda0, settings)
+    # the free states only centre the brackets of the zeros of f (+-0.1 nm and more): 1e-3 nm
+    free = family_zeros(curve, lambda0, settings, rtol=1e-9, xtol_nm=BRACKET_XTOL_NM)
     if len(free) != 3:
         raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(free)} free states, not 3 "
                          "(outside the bistable window?)")

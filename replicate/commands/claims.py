@@ -33,8 +33,13 @@ COLORS = {"reproduced": "#4daf4a", "partly": "#ffcc33", "contradicted": "#e41a1c
 FINDINGS_CSV, CLAIMS_MD, DOCS_MD = "data/findings.csv", "data/claims.md", "docs/paper_claims.md"
 
 
-def compute(cfg: RunConfig) -> FigureData:
+def compute(cfg: RunConfig, studies: dict | None = None) -> FigureData:
+    """The ledger; ``studies``: its own computations already made elsewhere
+    (:meth:`replicate.ledger.Sources.export`, as ``replicate all`` makes them beside the
+    figures), which are then not run again."""
     src = ledger.Sources(cfg)
+    if studies:
+        src.adopt(studies)
     table = ledger.judge_all(src, ledger.CLAIMS)
     findings = ledger.find_all(src)
     out = Path(cfg.out)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import pandas as pd
@@ -197,6 +197,53 @@ class Sources:
         self.computed.setdefault(key, output._jsonable(value))
         return self.computed[key]
 
+    # ------------------------------------------------------------ computed elsewhere
+
+    def export(self) -> dict[str, Any]:
+        """What this run computed (memoised results, tables, records, times), picklable, for
+        :meth:`adopt` in another process: ``replicate all`` runs the ledger's computations on
+        a worker beside the figures (:mod:`replicate.batch`). Fold curves travel without their
+        fold points (the readings use their tables and cusps)."""
+        memo = {k: ({name: replace(fc, points=()) for name, fc in v.items()}
+                    if k == "fold_curves" and isinstance(v, dict) else v)
+                for k, v in self._memo.items()}
+        return {"memo": memo, "tables": dict(self.tables), "computed": dict(self.computed),
+                "seconds": dict(self.seconds)}
+
+    def adopt(self, exported: dict[str, Any]) -> None:
+        """Take over the results of :meth:`export` (of Sources of the same configuration):
+        those computations are not run again here."""
+        self._memo.update(exported["memo"])
+        self.tables.update(exported["tables"])
+        self.computed.update(exported["computed"])
+        self.seconds.update(exported["seconds"])
+
+
+#: The ledger's own computations by memo key, each the accessor that runs it (in the order
+#: they depend on one another: Fig 7's variational curves read the fold curves).
+STUDIES: dict[str, Callable[[Sources], Any]] = {
+    "fold_curves": Sources.fold_curves,
+    "fig7_variational": lambda s: s.other_model("fig7", "variational"),
+    "variational_grid": Sources.variational_grid,
+    "fig6_variational": lambda s: s.other_model("fig6", "variational"),
+    "figS1_variational": lambda s: s.other_model("figS1", "variational"),
+    "domain": Sources.domain,
+    "cusp_published": Sources.published_cusp,
+}
+
+
+def run_studies(cfg: RunConfig, keys: Sequence[str]) -> dict[str, Any]:
+    """The ledger computations ``keys`` (of :data:`STUDIES`, in that order) for a claims run of
+    configuration ``cfg``, exported (:meth:`Sources.export`); a failed one is exported as the
+    reason it failed, as it would be in the claims run itself."""
+    src = Sources(cfg)
+    for key in keys:
+        try:
+            STUDIES[key](src)
+        except Missing:
+            pass
+    return src.export()
+
 
 def _load_optional(name: str, out) -> FigureData:
     loaded = output.load(name, out)
@@ -283,4 +330,5 @@ class Reader:
             self.evidence.append(entry)
 
 
-__all__ = ["BOTH_MODELS", "OTHER_MODEL", "OPTIONAL", "spec_of", "Sources", "Reader"]
+__all__ = ["BOTH_MODELS", "OTHER_MODEL", "OPTIONAL", "STUDIES", "spec_of", "Sources", "Reader",
+           "run_studies"]

@@ -1,0 +1,161 @@
+"""``replicate all`` on every core: the figures as independent jobs on worker processes, the
+claims ledger's own computations beside them, the ledger last.
+
+Every figure of ``replicate all`` is computed from its configuration alone and writes its own
+output set, so the figures can run in any order and at once; only the ledger reads the others'
+outputs. Its own computations (the variational Figs 6, 7, S1, fold curves, a grid, the domain
+study, the cusp: :data:`replicate.ledger.sources.STUDIES`) need none of them and run as jobs
+too; the ledger then judges in this process with those results adopted
+(:meth:`replicate.ledger.Sources.adopt`). The jobs are submitted longest first
+(:data:`PLAN`, measured run times) so that the two cores finish together.
+
+Each output is what the serial run makes: a figure's numbers do not depend on the process
+that computed them. Run facts (times, the command) go to each figure's run record as before.
+Worker processes hold no lock of their own: this process holds ``--out`` for the whole run
+(:func:`replicate.pipeline.holding`). Ctrl-C or SIGTERM terminates the workers at once; a
+figure that fails stops the run with its error, as in the serial run.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from . import pipeline, progress
+from .parallel import _exit_with_parent, _terminate_pool
+from .pipeline import FigureSpec, RunConfig, run_figure
+
+#: The ledger's spec name: it runs last, in this process, reading every other output.
+LEDGER = "claims"
+
+
+@dataclass(frozen=True)
+class Job:
+    """One unit of a batch: figures run in this order in one process (``specs``) or ledger
+    computations (``studies``, keys of :data:`replicate.ledger.sources.STUDIES`)."""
+
+    specs: tuple[str, ...] = ()
+    studies: tuple[str, ...] = ()
+
+    @property
+    def name(self) -> str:
+        return "+".join(self.specs + self.studies)
+
+
+#: The jobs of ``replicate all``, longest first (seconds on an idle 2-core machine, main as of
+#: issue 26: landscape 48, fig8 31 on two workers, fold curves and Fig 7 variational 25, fig7
+#: 22, grid 17, fig5 14, thermal 11, fig6 8, fig6 variational 8, models 7, figS1 6, figS1
+#: variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). A figure not named here runs as
+#: a job of its own after these.
+PLAN: tuple[Job, ...] = (
+    Job(("landscape",)), Job(("fig8",)), Job(studies=("fold_curves", "fig7_variational")),
+    Job(("fig7",)), Job(studies=("variational_grid",)), Job(("fig5",)), Job(("thermal",)),
+    Job(("fig6",)), Job(studies=("fig6_variational",)), Job(("models",)), Job(("figS1",)),
+    Job(studies=("figS1_variational",)), Job(("fig4",)), Job(("fig3",)),
+    Job(studies=("domain", "cusp_published")), Job(("fig2",)),
+)
+
+
+def plan(names: Sequence[str]) -> list[Job]:
+    """The jobs that make the figures ``names`` (the ledger's computations too when the ledger
+    is among them), in :data:`PLAN` order; figures not in the plan after it."""
+    wanted = set(names)
+    jobs = [j for j in PLAN if (j.specs and set(j.specs) <= wanted)
+            or (j.studies and LEDGER in wanted)]
+    planned = {s for j in jobs for s in j.specs}
+    jobs += [Job((n,)) for n in names if n not in planned and n != LEDGER]
+    return jobs
+
+
+def _init_worker(parent: int, out: str) -> None:
+    """A batch worker: the pool's usual initializer (one BLAS thread, dies with its parent) and
+    ``out`` counted as held (the parent holds its lock)."""
+    _exit_with_parent(parent)
+    pipeline._HELD.add(Path(out).resolve())
+
+
+def _run_job(job: Job, configs: dict[str, RunConfig], out: str,
+             claims_cfg: RunConfig | None) -> dict[str, Any]:
+    """Run one job in a worker: ``{"records": [(name, record), ...], "studies": exported}``."""
+    from .ledger.sources import run_studies
+    from .registry import specs
+
+    by_name = {s.name: s for s in specs()}
+    records = [(n, run_figure(by_name[n], configs[n], out, command=f"replicate all ({n})"))
+               for n in job.specs]
+    exported = run_studies(claims_cfg, job.studies) if job.studies else None
+    return {"records": records, "studies": exported}
+
+
+def run_all(specs: Sequence[FigureSpec], configs: dict[str, RunConfig], out: str | Path,
+            workers: int, on_done: Callable[[str, dict], None] | None = None
+            ) -> list[tuple[str, dict]]:
+    """Every spec of ``specs`` (each with its configuration in ``configs``, by name) into
+    ``out``: on ``workers`` processes as :func:`plan` says, the ledger last in this process
+    with the studies adopted; with one worker, serially in this order. ``on_done`` sees each
+    figure's name and record as it is committed. Returns (name, record) in the order of
+    ``specs``."""
+    out = str(out)
+    names = [s.name for s in specs]
+    by_name = {s.name: s for s in specs}
+    done: dict[str, dict] = {}
+
+    def finished(name: str, record: dict) -> None:
+        done[name] = record
+        if on_done is not None:
+            on_done(name, record)
+
+    with pipeline.holding(out):
+        studies: dict[str, Any] = {"memo": {}, "tables": {}, "computed": {}, "seconds": {}}
+        if workers > 1 and len(names) > 1:
+            claims_cfg = configs.get(LEDGER)
+            for result in _pool(plan(names), configs, out, claims_cfg, workers):
+                for name, record in result["records"]:
+                    finished(name, record)
+                for part, values in (result["studies"] or {}).items():
+                    studies[part].update(values)
+        for name in names:
+            if name in done:
+                continue
+            spec = by_name[name]
+            if name == LEDGER and studies["memo"]:
+                from .commands import claims
+
+                spec = replace(spec, compute=lambda cfg, s=studies: claims.compute(cfg, s))
+            finished(name, run_figure(spec, configs[name], out,
+                                      command=f"replicate all ({name})"))
+    return [(n, done[n]) for n in names]
+
+
+def _pool(jobs: list[Job], configs: dict[str, RunConfig], out: str,
+          claims_cfg: RunConfig | None, workers: int):
+    """The results of ``jobs`` on a process pool, in completion order; on any exception
+    (Ctrl-C included) the workers are terminated before it propagates."""
+    quiet = {n: replace(c, progress=False) for n, c in configs.items()}
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), initializer=_init_worker,
+                               initargs=(os.getpid(), out))
+    clean = False
+    try:
+        pending: dict[Future, Job] = {
+            pool.submit(_run_job, j, quiet, out, claims_cfg and replace(claims_cfg,
+                                                                         progress=False)): j
+            for j in jobs}
+        with progress.stage("jobs", total=len(jobs), unit="job") as line:
+            while pending:
+                ready, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in ready:
+                    job = pending.pop(fut)
+                    result = fut.result()
+                    line.advance(now=f"{job.name} done; left: "
+                                     f"{', '.join(j.name for j in pending.values()) or '-'}")
+                    yield result
+        clean = True
+    finally:
+        if clean:
+            pool.shutdown(wait=True)
+        else:
+            _terminate_pool(pool)
