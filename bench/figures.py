@@ -1,41 +1,59 @@
-"""Benchmark of the figure commands: wall time, CPU time and solves by kind.
+"""Benchmark of ``replicate all``: what it does, as it does it.
 
-    python bench/figures.py [fig7 fig8 ...] [--quick] [--tol 1e-4] [--workers 1]
+    python bench/figures.py [fig7 fig8 ...] [--quick] [--tol 1e-4] [--workers N]
 
-Each figure is computed into a temporary folder (fig8 with its line cache empty). Prints per
-figure the wall and CPU seconds, and the solves of each kind (cold / warm / trace) with how many
-failed and their CPU time; fig8 runs on ``--workers`` local processes (default 1, so that every
-solve is counted in this process). The machine may be shared: CPU seconds are the steadier
-number.
+Runs the figures like ``replicate all`` (:func:`replicate.batch.run_all`: the same jobs on
+``--workers`` processes, default the CPUs this process may use; the claims ledger last, in
+place, reading the figures this run wrote and adopting the computations it ran beside them)
+into one temporary folder, and prints per figure (or ledger computation, ``study:...``) its
+wall seconds (from its run record; a job's figures run one after another in one worker), its
+CPU seconds (user + system, its worker's processes included, fig8's line workers too) and its
+solves by kind (cold / warm / trace / pulled / fold: count, failed, CPU; those of fig8's line
+workers from its run record). Then the totals: wall, CPU of the whole run
+(this process and every child), and the CPU per solve against the warm-solve floor (the
+median CPU of a warm-started solve of a dome from a state 5 % away in lambda0, measured
+here): the factor CPU / (solves x floor) says how much of the run is not solving.
+The machine may be shared: the CPU seconds are the steadier number.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
+import statistics
 import tempfile
 import time
 
-from replicate.parallel import single_threaded_blas
-from replicate.pipeline import QUICK_TOL, RunConfig, run_figure
+from replicate.batch import run_all
+from replicate.bench import STATES, WARM_OFFSET
+from replicate.membrane import equilibrium
+from replicate.parallel import default_workers, single_threaded_blas
+from replicate.pipeline import QUICK_TOL, RunConfig
 from replicate.registry import registry
-from replicate.solver import COUNTS, SolverSettings
+from replicate.solver import SolverSettings, solve
 
 KINDS = ("cold", "warm", "trace", "pulled", "fold")
 
 
-def bench(spec, quick: bool, tol: float, workers: int) -> dict:
-    options = {o.name: o.default for o in spec.options}
-    if spec.name == "fig8":
-        options["workers"] = workers
-    cfg = RunConfig(quick=quick, settings=SolverSettings(tol=tol), options=options)
-    COUNTS.reset()
-    with tempfile.TemporaryDirectory() as out:
-        t0, c0 = time.perf_counter(), time.process_time()
-        run_figure(spec, cfg, out)
-        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    return {"wall": wall, "cpu": cpu, "calls": dict(COUNTS.calls), "failed": dict(COUNTS.failed),
-            "solve_cpu": dict(COUNTS.cpu_seconds)}
+def warm_floor_s(tol: float, repeat: int = 15) -> float:
+    """Median CPU seconds of a warm-started solve of the benchmark dome (replicate.bench)."""
+    settings = SolverSettings(tol=tol)
+    params = STATES["dome"]
+    guess = equilibrium(params.with_(lambda0=params.lambda0 * (1 + WARM_OFFSET)),
+                        settings=settings)
+    times = []
+    for _ in range(repeat):
+        c0 = time.process_time()
+        solve(params, guess=guess, settings=settings)
+        times.append(time.process_time() - c0)
+    return statistics.median(times)
+
+
+def _total_cpu() -> float:
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def main() -> None:
@@ -43,27 +61,43 @@ def main() -> None:
     ap.add_argument("names", nargs="*", help="figures (default: all that `replicate all` runs)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--tol", type=float, default=None)
-    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args()
     single_threaded_blas()  # as the `replicate` command runs
     tol = args.tol or (QUICK_TOL if args.quick else SolverSettings().tol)
+    workers = args.workers or default_workers()
     specs = [s for s in registry() if not args.names or s.name in args.names]
-    load = os.getloadavg()[0]
-    print(f"figures benchmark: {'--quick, ' if args.quick else ''}tol {tol:g}, fig8 workers "
-          f"{args.workers}, {os.cpu_count()} CPUs, load {load:.1f}")
-    head = f"{'figure':<10} {'wall s':>7} {'cpu s':>7} | " + " | ".join(
+    configs = {s.name: RunConfig(model=s.default_model, quick=args.quick,
+                                 settings=SolverSettings(tol=tol),
+                                 options={o.name: o.default for o in s.options})
+               for s in specs}
+    floor = warm_floor_s(tol)
+    print(f"replicate all benchmark: {'--quick, ' if args.quick else ''}tol {tol:g}, "
+          f"{workers} workers, {os.cpu_count()} CPUs, load {os.getloadavg()[0]:.1f}, "
+          f"warm-solve floor {1e3 * floor:.1f} ms CPU", flush=True)
+    stats: dict[str, dict] = {}
+    with tempfile.TemporaryDirectory() as out:
+        t0, c0 = time.perf_counter(), _total_cpu()
+        records = dict(run_all(specs, configs, out, workers, stats=stats))
+        wall, cpu = time.perf_counter() - t0, _total_cpu() - c0
+    head = f"{'figure':<36} {'wall s':>7} {'cpu s':>7} | " + " | ".join(
         f"{k:>5} n  fail  cpu s" for k in KINDS)
     print(head)
     print("-" * len(head))
-    total_wall = total_cpu = 0.0
-    for spec in specs:
-        r = bench(spec, args.quick, tol, args.workers)
-        total_wall += r["wall"]
-        total_cpu += r["cpu"]
-        cells = " | ".join(f"{r['calls'].get(k, 0):>7} {r['failed'].get(k, 0):>5} "
-                           f"{r['solve_cpu'].get(k, 0.0):>6.1f}" for k in KINDS)
-        print(f"{spec.name:<10} {r['wall']:>7.1f} {r['cpu']:>7.1f} | {cells}", flush=True)
-    print(f"{'total':<10} {total_wall:>7.1f} {total_cpu:>7.1f}")
+    solves = 0
+    for name, st in stats.items():
+        par = records.get(name, {}).get("parallel") or {}
+        if par.get("workers", 0) > 1 or par.get("dask"):  # fig8's lines ran elsewhere
+            for part, by_kind in (par.get("solves") or {}).items():
+                for kind, v in by_kind.items():
+                    st[part][kind] = st[part].get(kind, 0) + v
+        seconds = records[name]["seconds"] if name in records else float("nan")
+        cells = " | ".join(f"{st['calls'].get(k, 0):>7} {st['failed'].get(k, 0):>5} "
+                           f"{st['solve_cpu'].get(k, 0.0):>6.1f}" for k in KINDS)
+        solves += sum(st["calls"].values())
+        print(f"{name:<36} {seconds:>7.1f} {st['cpu']:>7.1f} | {cells}")
+    print(f"{'total':<36} {wall:>7.1f} {cpu:>7.1f} | {solves} solves, CPU / (solves x floor) "
+          f"= {cpu / (solves * floor):.2f}")
 
 
 if __name__ == "__main__":

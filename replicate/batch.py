@@ -19,6 +19,7 @@ figure that fails stops the run with its error, as in the serial run.
 from __future__ import annotations
 
 import os
+import resource
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, replace
@@ -28,6 +29,7 @@ from typing import Any
 from . import pipeline, progress
 from .parallel import _exit_with_parent, _terminate_pool
 from .pipeline import FigureSpec, RunConfig, run_figure
+from .solver import COUNTS
 
 #: The ledger's spec name: it runs last, in this process, reading every other output.
 LEDGER = "claims"
@@ -78,27 +80,53 @@ def _init_worker(parent: int, out: str) -> None:
     pipeline._HELD.add(Path(out).resolve())
 
 
+def measured(run: Callable[[], Any]) -> tuple[Any, dict[str, Any]]:
+    """``run()`` and what it cost in this process and its finished children: ``cpu`` seconds
+    (user + system) and the solves by kind (:data:`replicate.solver.COUNTS`: ``calls``,
+    ``failed``, ``solve_cpu``; those of a figure's own worker processes not included)."""
+    COUNTS.reset()
+    c0 = _cpu()
+    value = run()
+    return value, {"cpu": _cpu() - c0, "calls": dict(COUNTS.calls),
+                   "failed": dict(COUNTS.failed), "solve_cpu": dict(COUNTS.cpu_seconds)}
+
+
+def _cpu() -> float:
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(
+        resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def _run_job(job: Job, configs: dict[str, RunConfig], out: str,
              claims_cfg: RunConfig | None) -> dict[str, Any]:
-    """Run one job in a worker: ``{"records": [(name, record), ...], "studies": exported}``."""
+    """Run one job in a worker: ``{"records": [(name, record), ...], "studies": exported,
+    "stats": {name: cost}}`` (:func:`measured`; the studies under ``study:<keys>``)."""
     from .ledger.sources import run_studies
     from .registry import specs
 
     by_name = {s.name: s for s in specs()}
-    records = [(n, run_figure(by_name[n], configs[n], out, command=f"replicate all ({n})"))
-               for n in job.specs]
-    exported = run_studies(claims_cfg, job.studies) if job.studies else None
-    return {"records": records, "studies": exported}
+    records, stats = [], {}
+    for n in job.specs:
+        record, stats[n] = measured(lambda n=n: run_figure(by_name[n], configs[n], out,
+                                                           command=f"replicate all ({n})"))
+        records.append((n, record))
+    exported = None
+    if job.studies:
+        exported, stats[f"study:{job.name}"] = measured(
+            lambda: run_studies(claims_cfg, job.studies))
+    return {"records": records, "studies": exported, "stats": stats}
 
 
 def run_all(specs: Sequence[FigureSpec], configs: dict[str, RunConfig], out: str | Path,
-            workers: int, on_done: Callable[[str, dict], None] | None = None
-            ) -> list[tuple[str, dict]]:
+            workers: int, on_done: Callable[[str, dict], None] | None = None,
+            stats: dict[str, dict] | None = None) -> list[tuple[str, dict]]:
     """Every spec of ``specs`` (each with its configuration in ``configs``, by name) into
     ``out``: on ``workers`` processes as :func:`plan` says, the ledger last in this process
     with the studies adopted; with one worker, serially in this order. ``on_done`` sees each
-    figure's name and record as it is committed. Returns (name, record) in the order of
+    figure's name and record as it is committed; ``stats`` (for benchmarks) gets each job's
+    cost by figure name (:func:`measured`). Returns (name, record) in the order of
     ``specs``."""
+    stats = {} if stats is None else stats
     out = str(out)
     names = [s.name for s in specs]
     by_name = {s.name: s for s in specs}
@@ -114,6 +142,7 @@ def run_all(specs: Sequence[FigureSpec], configs: dict[str, RunConfig], out: str
         if workers > 1 and len(names) > 1:
             claims_cfg = configs.get(LEDGER)
             for result in _pool(plan(names), configs, out, claims_cfg, workers):
+                stats.update(result["stats"])
                 for name, record in result["records"]:
                     finished(name, record)
                 for part, values in (result["studies"] or {}).items():
@@ -126,8 +155,9 @@ def run_all(specs: Sequence[FigureSpec], configs: dict[str, RunConfig], out: str
                 from .commands import claims
 
                 spec = replace(spec, compute=lambda cfg, s=studies: claims.compute(cfg, s))
-            finished(name, run_figure(spec, configs[name], out,
-                                      command=f"replicate all ({name})"))
+            record, stats[name] = measured(lambda spec=spec, name=name: run_figure(
+                spec, configs[name], out, command=f"replicate all ({name})"))
+            finished(name, record)
     return [(n, done[n]) for n in names]
 
 

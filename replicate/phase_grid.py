@@ -37,7 +37,7 @@ from .membrane import natural_sweep
 from .model import Params
 from .parallel import DASK_TIMEOUT, RunReport, Task, run_tasks, task_key
 from .parameters import columns, parameter
-from .solver import Guess, Solution, SolveError, SolverSettings
+from .solver import COUNTS, Guess, Solution, SolveError, SolverSettings
 
 #: Bump when the line computation or its record changes in a way the core-source digest does
 #: not see (6: folds from fold continuation, no traces; 7: the folds' states).
@@ -152,7 +152,7 @@ def compute_line(line: Line) -> dict[str, Any]:
     stable one (``start = restarted`` for both). ``points``: per grid value ``value``,
     ``converged``, ``start``, ``reason`` and, when converged, the derived quantities.
     """
-    t0 = time.perf_counter()
+    t0, counted = time.perf_counter(), _Counted()
     curve = None
     if line.folds:
         family = membrane.Family(line.base, line.param, line.settings)
@@ -168,7 +168,25 @@ def compute_line(line: Line) -> dict[str, Any]:
         if pt.state is not None:
             record.update(_point_record(pt.state))
         points.append(record)
-    return {"points": points, "sweep_seconds": time.perf_counter() - t0}
+    return {"points": points, "sweep_seconds": time.perf_counter() - t0,
+            "solves": counted.since()}
+
+
+class _Counted:
+    """The solves of this process (:data:`replicate.solver.COUNTS`) from its creation on, as a
+    JSON record (a task's cost: benchmarks add them up, ``bench/figures.py``)."""
+
+    def __init__(self) -> None:
+        self.calls, self.failed = dict(COUNTS.calls), dict(COUNTS.failed)
+        self.cpu = dict(COUNTS.cpu_seconds)
+
+    def since(self) -> dict[str, dict[str, float]]:
+        def minus(now: dict, before: dict) -> dict:
+            return {k: v - before.get(k, 0) for k, v in now.items() if v != before.get(k, 0)}
+
+        return {"calls": minus(COUNTS.calls, self.calls),
+                "failed": minus(COUNTS.failed, self.failed),
+                "solve_cpu": minus(COUNTS.cpu_seconds, self.cpu)}
 
 
 # ---------------------------------------------------------------- phase boundaries
@@ -179,7 +197,7 @@ def plane_boundary(plane: Plane, ys: tuple[float, ...], settings: SolverSettings
     """The phase boundary of ``plane`` (a JSON record): the fold curve of x as y varies over
     [min, max] of the grid's ``ys``, x within its paper range
     (:func:`replicate.foldcurve.fold_curve`), and at each y the folds solved exactly."""
-    t0 = time.perf_counter()
+    t0, counted = time.perf_counter(), _Counted()
     try:
         curve = fold_curve(plane.base, plane.x, plane.y, (min(ys), max(ys)), settings,
                            parameter(plane.x).paper_range, tight=False)  # drawn only
@@ -195,7 +213,7 @@ def plane_boundary(plane: Plane, ys: tuple[float, ...], settings: SolverSettings
             "cusps": [{"x": c.value1, "y": c.value2, "length_nm": c.length_nm}
                       for c in curve.cusps],
             "message": curve.message, "n_solves": int(curve.n_solves),
-            "seconds": time.perf_counter() - t0}
+            "seconds": time.perf_counter() - t0, "solves": counted.since()}
 
 
 #: A fold state kept in a boundary record has at most this many nodes (a warm start only).

@@ -282,10 +282,23 @@ def compute(cfg: RunConfig) -> FigureData:
                      "lines_kept_from_other_planes": len(kept_results),
                      "boundaries_computed": bounds.computed,
                      "line_seconds_mean": float(np.mean(line_seconds)),
-                     "line_seconds_max": float(np.max(line_seconds))},
+                     "line_seconds_max": float(np.max(line_seconds)),
+                     "solves": _solves([report.results[n] for n in report.computed]
+                                       + [bounds.results[n] for n in bounds.computed])},
     }
     return FigureData(table, meta, {"folds": folds, "failed": failed,
                                     "foldcurves": curve_table(boundaries)})
+
+
+def _solves(records: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """The solves of the lines and boundaries computed in this run, by kind, added up (their
+    records' ``solves``: a run fact, for benchmarks)."""
+    total: dict[str, dict[str, float]] = {"calls": {}, "failed": {}, "solve_cpu": {}}
+    for rec in records:
+        for part, by_kind in (rec.get("solves") or {}).items():
+            for kind, v in by_kind.items():
+                total[part][kind] = total[part].get(kind, 0) + v
+    return total
 
 
 QUANTITIES = (("energy_over_kappa", r"$E/\kappa$"), ("length_nm", "tube length (nm)"),
