@@ -91,8 +91,11 @@ SPEC = FigureSpec(
             "(folds, transition, bistable window, Maxwell point), figures/continue_<param>.png.",
     compute=compute,
     plot=plot,
-    accuracy="fold values to ~2e-6 relative at tol 1e-4 (stationary points of the parameter, "
-             "refined to 1e-3 nm in tip height); steepest points ~1e-3 relative.",
+    accuracy="fold values within 1e-8 (relative) of a trace at tol 1e-7, at tol 1e-4 and "
+             "--quick's 1e-3 alike (each fold solved on the extended BVP, then at its tip height "
+             "at tol 1e-6; measured <= 5e-9; AUTO-07p agrees to <= 3.1e-9); steepest points "
+             "~1e-3 relative; the second variation (--stability) at the ends of each segment "
+             "between folds, from the exact Hessian of the discretised energy.",
     options=(
         Option("param", "choice", "lambda0", "Parameter to continue in.", choices=NAMES),
         Option("lo", "float", None, "Low end of the range (units of the parameter) "

@@ -155,9 +155,10 @@ SPEC = FigureSpec(
             "data/folds_<param>_<second>.json, figures/folds_<param>_<second>.png.",
     compute=compute,
     plot=plot,
-    accuracy="fold values within 2.2e-6 (relative) of tol 1e-6 at tol 1e-4, tip heights within "
-             "1e-3 nm, as the one-parameter trace's refined folds; the cusp reproducible to 6e-7 "
-             "across tolerances 1e-4 to 1e-6 and continuation paths.",
+    accuracy="fold values within 1e-8 (relative) of the tight fold at that --second (every "
+             "point solved again at its tip height at tol 1e-6), tip heights within "
+             "1e-3 nm, as the one-parameter trace's folds; the cusp from three tight solves "
+             "0.05 nm apart and one at their vertex: within 3e-10 of a search at tol 1e-7.",
     options=(
         Option("param", "choice", "lambda0", "Parameter whose folds are followed (x axis).",
                choices=NAMES),

@@ -117,9 +117,9 @@ SPEC = FigureSpec(
     compute=compute,
     plot=plot,
     accuracy="Lengths and energies to ~1e-4 relative at the default tol 1e-4 (1e-3 with "
-             "--quick). Folds are refined by Brent's search in length to 1e-3 nm; the "
-             "parameter is stationary there, so fold values are good to the solver tolerance "
-             "(compared tol 1e-4 vs 1e-5 in tests/test_figures_6_7.py). Steepest points come "
+             "--quick). Folds are solved on the extended (fold) BVP and then at their tip "
+             "height at tol 1e-6: fold values within 1e-8 of a trace at tol 1e-7 (tests/"
+             "test_continuation.py), at --quick too. Steepest points come "
              "from a cubic spline of the parameter against length on the traced points "
              "(~6 nm apart): good to ~1e-3 relative.",
 )

@@ -138,8 +138,7 @@ SPEC = FigureSpec(
     compute=compute,
     plot=plot,
     accuracy="Lengths and energies to ~1e-4 relative at tol 1e-4 (1e-3 with --quick). Fold "
-             "values are stationary points of the parameter along the curve (refined to 1e-3 "
-             "nm in length): D0 folds agree to ~1e-6 1/nm and coat-area folds to ~1 nm^2 "
-             "between tol 1e-4 and 1e-5 (tests/test_figures_6_7.py). D0 curves are traced "
-             "only in a window around the sweep's jump.",
+             "values are solved on the extended (fold) BVP and then at their tip height at tol "
+             "1e-6: within 1e-8 (relative) of a trace at tol 1e-7 (measured <= 5e-9 for D0 and "
+             "coat-area folds). D0 curves are traced only in a window around the sweep's jump.",
 )

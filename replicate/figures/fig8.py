@@ -456,7 +456,8 @@ SPEC = FigureSpec(
     plot=plot,
     accuracy="every grid point is a checked solve_bvp solution at --tol (1e-4; 1e-3 with "
              "--quick: lengths within ~1e-4 relative); folds are solutions of the extended "
-             "(fold) BVP, good to ~2e-6 relative at tol 1e-4 (AUTO-07p agrees to 1.2e-6); "
+             "(fold) BVP and solved again at their tip height at tol 1e-6: within 1e-8 "
+             "relative (the drawn fold curves between them to ~1e-6); "
              "steepest changes of lines without folds only to one grid step.",
     options=OPTIONS,
 )
