@@ -198,15 +198,23 @@ def _tracked(root):
 
 @pytest.mark.xdist_group("regenerate")
 def test_regenerated_figures_are_identical_and_a_moved_number_is_named(tmp_path):
-    """Quick figures made twice into two folders: byte-identical tracked files (the run
-    records aside) and `compare` exit 0; one number moved beyond the tolerance: exit 1 naming
-    the column."""
+    """Quick figures made twice into two folders, once by their commands one after another and
+    once as replicate all makes them, on two worker processes at once (replicate.batch):
+    byte-identical tracked files (the run records aside) and `compare` exit 0; one number moved
+    beyond the tolerance: exit 1 naming the column."""
+    from replicate.batch import run_all
+    from replicate.cli import run_config
+    from replicate.registry import registry
+
     runner = CliRunner()
-    for name in ("one", "two"):
-        for fig in QUICK_FIGURES:
-            args = [fig, "--out", str(tmp_path / name)] + ([] if fig == "fig2" else ["--quick"])
-            res = runner.invoke(cli, args)
-            assert res.exit_code == 0, res.output
+    for fig in QUICK_FIGURES:
+        args = [fig, "--out", str(tmp_path / "one")] + ([] if fig == "fig2" else ["--quick"])
+        res = runner.invoke(cli, args)
+        assert res.exit_code == 0, res.output
+    specs = [s for s in registry() if s.name in QUICK_FIGURES]
+    configs = {s.name: run_config(s.default_model, s.name != "fig2", None,
+                                  {o.name: o.default for o in s.options}) for s in specs}
+    run_all(specs, configs, tmp_path / "two", workers=2)
     one, two = _tracked(tmp_path / "one"), _tracked(tmp_path / "two")
     assert set(one) == set(two) and len(one) >= 3 * len(QUICK_FIGURES)
     assert [k for k in one if one[k] != two[k]] == []
