@@ -51,14 +51,14 @@ class Job:
 #: The jobs of ``replicate all``, longest first (seconds on an idle 2-core machine, main as of
 #: issue 26: landscape 48, fig8 31 on two workers, fold curves and Fig 7 variational 25, fig7
 #: 22, grid 17, fig5 14, thermal 11, fig6 8, fig6 variational 8, models 7, figS1 6, figS1
-#: variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). A figure not named here runs as
-#: a job of its own after these.
+#: variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). Jobs that trace the same curves
+#: share a process (:func:`replicate.membrane.traced`): Fig 6 and models, the grid and Fig 6
+#: variational. A figure not named here runs as a job of its own after these.
 PLAN: tuple[Job, ...] = (
     Job(("landscape",)), Job(("fig8",)), Job(studies=("fold_curves", "fig7_variational")),
-    Job(("fig7",)), Job(studies=("variational_grid",)), Job(("fig5",)), Job(("thermal",)),
-    Job(("fig6",)), Job(studies=("fig6_variational",)), Job(("models",)), Job(("figS1",)),
-    Job(studies=("figS1_variational",)), Job(("fig4",)), Job(("fig3",)),
-    Job(studies=("domain", "cusp_published")), Job(("fig2",)),
+    Job(("fig7",)), Job(studies=("variational_grid", "fig6_variational")), Job(("fig6", "models")),
+    Job(("fig5",)), Job(("thermal",)), Job(("figS1",)), Job(studies=("figS1_variational",)),
+    Job(("fig4",)), Job(("fig3",)), Job(studies=("domain", "cusp_published")), Job(("fig2",)),
 )
 
 

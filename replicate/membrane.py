@@ -12,6 +12,7 @@ two-parameter question, is :func:`replicate.foldcurve.find_cusp`).
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -197,6 +198,16 @@ def curve(base: Params, param: str, lo: float, hi: float,
         branch = continuation.trace(family, lo, hi, on_point=seen)
         line.show(f"folds{' and stability' if stability else ''}")
         return continuation.analyse(branch, stability)
+
+
+@functools.lru_cache(maxsize=8)
+def traced(base: Params, param: str, lo: float, hi: float,
+           settings: SolverSettings | None = None) -> CurveAnalysis:
+    """:func:`curve` (no stability), kept for the process: a curve is a frozen record nobody
+    changes, and figures and the ledger trace some twice (Fig 6's kappa 168 lambda0 curve is
+    models' too, the variational grid's kappa 42 curve Fig 6's variational one; in
+    ``replicate all`` those run in one process, :data:`replicate.batch.PLAN`)."""
+    return curve(base, param, lo, hi, settings)
 
 
 def natural_sweep(base: Params, param: str, values: Sequence[float],

@@ -105,7 +105,7 @@ def run_series(base: Params, param: str, lo: float, hi: float, sweep_values: Seq
     """Trace + analyse the curve of ``param`` over [lo, hi] and run the natural sweep through
     ``sweep_values`` (in the given order) at the same fixed parameters."""
     with progress.stage(f"({panel}) {name or param}", count=False):
-        an = membrane.curve(base, param, lo, hi, settings)
+        an = membrane.traced(base, param, lo, hi, settings)
         points = natural_sweep(base, param, sweep_values, settings,
                                start_guess(an, sweep_values), an)
         return Series(name or "", panel, an, tuple(points), range_ends(an, settings))

@@ -230,7 +230,8 @@ class Solution:
         of its maximum (the cylinder of a tube; the steepest part of a dome). The band edges
         are located by linear interpolation on an 8x refined mesh, so the value does not jump
         with the mesh (converges like l and E: 1e-9 relative at tol 1e-8)."""
-        a, y = self._fine
+        a = refined_mesh(self.a, 8)
+        y = self(a)
         steep = np.abs(np.sin(y[PSI]))
         frac = _fraction_above(steep, 0.99 * steep.max())
         r, f = y[R], y[component]
@@ -261,13 +262,7 @@ class Solution:
         """Whether the meridian overhangs, the paper's criterion for a tube: r(s) decreases
         somewhere along it (dr/ds = cos psi < 0, i.e. |psi| > pi/2), so that some r is met at
         several heights z. Evaluated on the 8x refined mesh of :meth:`band_mean`."""
-        return bool((np.cos(self._fine[1][PSI]) < 0.0).any())
-
-    @cached_property
-    def _fine(self) -> tuple[np.ndarray, np.ndarray]:
-        """The 8x refined mesh and the state on it (:meth:`band_mean`, :attr:`overhang`)."""
-        a = refined_mesh(self.a, 8)
-        return a, self(a)
+        return bool((np.cos(self(refined_mesh(self.a, 8))[PSI]) < 0.0).any())
 
     @cached_property
     def energy_over_kappa(self) -> float:

@@ -78,7 +78,7 @@ def variational_grid(settings: SolverSettings) -> tuple[pd.DataFrame, dict[str, 
     rows, summary = [], {}
     for d0, coat in dict.fromkeys((d, c) for _, d, c in SHAPE_PANELS):
         base = Params(kappa=GRID_KAPPA, d0=d0, coat_area=coat, model="variational")
-        an = membrane.curve(base, "lambda0", min(GRID_LAMBDA0), max(GRID_LAMBDA0), settings)
+        an = membrane.traced(base, "lambda0", min(GRID_LAMBDA0), max(GRID_LAMBDA0), settings)
         summary[f"d0={d0:g},coat={coat:g}"] = {
             "behaviour": behaviour(an), "folds": [f.value for f in an.folds]}
         for v in GRID_LAMBDA0:
