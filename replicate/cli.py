@@ -323,46 +323,59 @@ def cusp_cmd(param, lo, hi, second, s_lo, s_hi, kappa, lambda0, d0, coat_area, m
 
 @cli.command("all", short_help="Every figure and the ledger, then a table of run times")
 @functools.partial(common_options, model_default=None)
-def all_cmd(model, quick, tol, out, replot_only, quiet, verbose) -> None:
-    """Every figure in order (in a terminal: which one of how many, and what it is doing),
-    then a table of run times. With --model, a command that cannot run with that model is
-    skipped (one Warning line each, before any work); the folder is held for the whole run."""
+@click.option("--workers", type=Number(1, 64, integer=True), default=None,
+              help="Processes the figures run on (default: the CPUs this process may use; 1: "
+                   "one after another in this process).")
+def all_cmd(model, quick, tol, out, replot_only, quiet, verbose, workers) -> None:
+    """Every figure and the ledger (in a terminal: how many are done, and what is left), on
+    every core: the figures and the ledger's own computations as independent jobs, the ledger
+    last (replicate.batch); then a table of run times. With --model, a command that cannot run
+    with that model is skipped (one Warning line each, before any work); the folder is held for
+    the whole run."""
+    from .batch import run_all
+    from .parallel import default_workers
     from .registry import registry
 
-    runs: list[tuple[FigureSpec, RunConfig | None]] = []
+    specs: list[FigureSpec] = []
+    configs: dict[str, RunConfig] = {}
     skipped: list[str] = []
     for spec in registry():
-        if replot_only:
-            runs.append((spec, None))
-            continue
-        why = spec.refuses(model) if model else ""
+        why = spec.refuses(model) if model and not replot_only else ""
         if why:
             skipped.append(why)
             continue
-        cfg = replace(run_config(model or spec.default_model, quick, tol,
-                                 {o.name: o.default for o in spec.options}), out=Path(out))
-        validate(spec, cfg)  # every configuration checked before the first computation
-        runs.append((spec, cfg))
+        specs.append(spec)
+        if not replot_only:
+            cfg = replace(run_config(model or spec.default_model, quick, tol,
+                                     {o.name: o.default for o in spec.options}), out=Path(out))
+            validate(spec, cfg)  # every configuration checked before the first computation
+            configs[spec.name] = cfg
     times, failures = [], []
     t0 = time.perf_counter()
     with output.folder_lock(out):  # an unusable or busy --out fails here, before any work
         for why in skipped:
             click.echo(f"Warning: skipping {why}", err=True)
         shown = show_progress(quiet, verbose)
-        with progress.stage("replicate all", total=len(runs), unit="figure") as line:
-            for spec, cfg in runs:
-                line.show(spec.name)
-                if cfg is None:
+        with progress.stage("replicate all", total=len(specs), unit="figure") as line:
+            if replot_only:
+                for spec in specs:
+                    line.show(spec.name)
                     started = time.perf_counter()
                     replot(spec, out, spec.name)
                     times.append((spec.name, time.perf_counter() - started))
-                else:
-                    record = run_figure(spec, replace(cfg, progress=shown), out,
-                                        command=f"replicate all ({spec.name})")
+                    line.advance(now=spec.name)
+            else:
+                configs = {n: replace(c, progress=shown) for n, c in configs.items()}
+                by_name = {s.name: s for s in specs}
+
+                def done(name: str, record: dict) -> None:
                     echo_warnings(record)
-                    times.append((spec.name, record["seconds"]))
-                    failures += [why for why in [failed(spec, record)] if why]
-                line.advance(now=spec.name)
+                    line.advance(now=name)
+
+                for name, record in run_all(specs, configs, out,
+                                            workers or default_workers(), done):
+                    times.append((name, record["seconds"]))
+                    failures += [why for why in [failed(by_name[name], record)] if why]
     width = max((len(n) for n, _ in times), default=6)
     click.echo(f"{'figure':<{width}}  seconds")
     for name, seconds in times:

@@ -12,6 +12,7 @@ two-parameter question, is :func:`replicate.foldcurve.find_cusp`).
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -21,6 +22,7 @@ import numpy as np
 from . import continuation, progress
 from .bvp import moved_nodes
 from .continuation import MIN_STEP_FRACTION, CurveAnalysis, StepSize, SweepPoint, march
+from .continuation.analysis import refine_fold
 from .energy import grand_potential_pN_nm, min_second_variation
 from .model import ParameterError, Params
 from .parameters import Parameter, parameter
@@ -149,6 +151,22 @@ class Family:
     def potential(self, state: Solution) -> float:
         return grand_potential_pN_nm(state)
 
+    def fold(self, points: Sequence[continuation.Point]) -> tuple[Solution, int]:
+        """The fold next to the middle one of three traced points, to 1e-8
+        (:func:`replicate.foldcurve.refine.fold_of_trace`: the extended BVP, then a tight solve
+        at its tip height); where the extended solve fails, located by the core's bounded
+        search in height instead and then solved tight the same way."""
+        from .foldcurve.refine import fold_of_trace, tightened  # foldcurve builds on this
+
+        try:
+            return fold_of_trace(self.base, self.param, self.settings, points), 2
+        except SolveError:
+            values = [p.value for p in points]
+            near = continuation.Branch(self, min(values), max(values), tuple(points), 0, 0.0,
+                                       "three points around a fold")
+            fold, n = refine_fold(near, 1)
+            return tightened(fold.state, self.param, self.settings), n + 1
+
     def stability(self, state: Solution, neighbours: Sequence[Solution]) -> float:
         return min_second_variation(state, 24, tuple(neighbours))
 
@@ -180,6 +198,16 @@ def curve(base: Params, param: str, lo: float, hi: float,
         branch = continuation.trace(family, lo, hi, on_point=seen)
         line.show(f"folds{' and stability' if stability else ''}")
         return continuation.analyse(branch, stability)
+
+
+@functools.lru_cache(maxsize=8)
+def traced(base: Params, param: str, lo: float, hi: float,
+           settings: SolverSettings | None = None) -> CurveAnalysis:
+    """:func:`curve` (no stability), kept for the process: a curve is a frozen record nobody
+    changes, and figures and the ledger trace some twice (Fig 6's kappa 168 lambda0 curve is
+    models' too, the variational grid's kappa 42 curve Fig 6's variational one; in
+    ``replicate all`` those run in one process, :data:`replicate.batch.PLAN`)."""
+    return curve(base, param, lo, hi, settings)
 
 
 def natural_sweep(base: Params, param: str, values: Sequence[float],

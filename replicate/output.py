@@ -196,6 +196,8 @@ def folder_lock(out: str | Path) -> Iterator[None]:
         os.ftruncate(fd, 0)
         os.lseek(fd, 0, os.SEEK_SET)
         os.write(fd, f"pid {os.getpid()}\n".encode())  # the journal follows (_journal)
+        # appended from here on: workers (join_held) write into the same journal
+        fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) | os.O_APPEND)
         _HELD[key] = fd
         try:
             yield
@@ -203,6 +205,22 @@ def folder_lock(out: str | Path) -> Iterator[None]:
             del _HELD[key]
     finally:
         os.close(fd)  # closing the descriptor releases the lock
+
+
+def join_held(out: str | Path) -> None:
+    """In a worker process of the process that holds ``out`` (:func:`folder_lock`): count the
+    folder as held here too, so its files are made as the holder's are and journaled into the
+    holder's lock file (appended). The holder's lock covers the worker, which never takes or
+    releases it; the descriptor goes with the worker."""
+    key = Path(out).resolve()
+    if key in _HELD:  # a forked worker inherits the holder's descriptor
+        return
+    path = key / LOCK_NAME
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_NOFOLLOW | os.O_CLOEXEC)
+    except OSError as exc:
+        raise OutputError(f"--out {key}: its lock {path} {_not_a_file(path, exc)}") from None
+    _HELD[key] = fd
 
 
 def _not_a_file(path: Path, exc: OSError) -> str:

@@ -39,8 +39,13 @@ FINDINGS_CSV, CLAIMS_MD, DOCS_MD = "data/findings.csv", "data/claims.md", "docs/
 README = "README.md"
 
 
-def compute(cfg: RunConfig) -> FigureData:
+def compute(cfg: RunConfig, studies: dict | None = None) -> FigureData:
+    """The ledger; ``studies``: its own computations already made elsewhere
+    (:meth:`replicate.ledger.Sources.export`, as ``replicate all`` makes them beside the
+    figures), which are then not run again."""
     src = ledger.Sources(cfg)
+    if studies:
+        src.adopt(studies)
     table = ledger.judge_all(src, ledger.CLAIMS)
     findings = ledger.find_all(src)
     claims_csv, findings_csv = output.csv_text(table), output.csv_text(findings)

@@ -314,10 +314,23 @@ def compute(cfg: RunConfig) -> FigureData:
                      "lines_kept_from_other_planes": len(kept_results),
                      "boundaries_computed": bounds.computed,
                      "line_seconds_mean": float(np.mean(line_seconds)),
-                     "line_seconds_max": float(np.max(line_seconds))},
+                     "line_seconds_max": float(np.max(line_seconds)),
+                     "solves": _solves([report.results[n] for n in report.computed]
+                                       + [bounds.results[n] for n in bounds.computed])},
     }
     return FigureData(table, meta, {"folds": folds, "failed": failed,
                                     "foldcurves": curve_table(boundaries)})
+
+
+def _solves(records: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """The solves of the lines and boundaries computed in this run, by kind, added up (their
+    records' ``solves``: a run fact, for benchmarks)."""
+    total: dict[str, dict[str, float]] = {"calls": {}, "failed": {}, "solve_cpu": {}}
+    for rec in records:
+        for part, by_kind in (rec.get("solves") or {}).items():
+            for kind, v in by_kind.items():
+                total[part][kind] = total[part].get(kind, 0) + v
+    return total
 
 
 #: The colour-mapped quantity of each column of panels.
@@ -453,7 +466,8 @@ SPEC = FigureSpec(
     plot=plot,
     accuracy="every grid point is a checked solve_bvp solution at --tol (1e-4; 1e-3 with "
              "--quick: lengths within ~1e-4 relative); folds are solutions of the extended "
-             "(fold) BVP, good to ~2e-6 relative at tol 1e-4 (AUTO-07p agrees to 1.2e-6); "
+             "(fold) BVP and solved again at their tip height at tol 1e-6: within 1e-8 "
+             "relative (the drawn fold curves between them to ~1e-6); "
              "steepest changes of lines without folds only to one grid step.",
     options=OPTIONS,
     check=check,
