@@ -201,8 +201,9 @@ def test_failed_points_are_marked_not_dropped_or_filled(tmp_path):
 def test_dask_cluster_gives_the_same_numbers(lk, tmp_path):
     distributed = pytest.importorskip("distributed")
     ls, _, local = lk
+    # in-process workers on a tcp:// address (--dask accepts only the schemes that work)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  protocol="tcp://", dashboard_address=None) as cluster:
         remote = phase_grid.run_lines(ls, tmp_path, dask_address=cluster.scheduler_address)
     assert sorted(remote.computed) == sorted(ln.name for ln in ls)
     for a, b in zip(as_tables(ls, remote.results), as_tables(ls, local.results), strict=True):
