@@ -222,7 +222,7 @@ def _fake_check(agree: bool):
 
     def cross_check(base, lo, hi, settings=None):
         folds = (Fold(0.02, 100.0),)
-        auto = (Fold(0.02 * (1 + (1e-7 if agree else 4e-5)), 100.0),)
+        auto = (Fold(0.02 * (1 + (1e-9 if agree else 4e-5)), 100.0),)  # judged at 1e-7
         rel = (abs(auto[0].lambda0 - 0.02) / 0.02,)
         return CrossCheck(Params(), lo, hi, folds, auto, rel, (0.0,), 0.1, 0.1, (50.0, 150.0))
 

@@ -221,8 +221,7 @@ def test_the_ledgers_files_are_members_of_its_set(quick_all):
 def test_all_holds_its_folder_for_its_whole_run(tmp_path, monkeypatch):
     """Between two figures another process cannot take the folder (on main `all` took the
     lock per figure, so another run could slip in between)."""
-    from replicate import cli as cli_module
-    from replicate import registry
+    from replicate import batch, registry
     from replicate.commands import solve
 
     probe = ("import sys\nfrom replicate import output\n"
@@ -245,8 +244,7 @@ def test_all_with_a_model_a_command_cannot_take_skips_it_before_any_work(tmp_pat
                                                                          monkeypatch):
     """`all --model published` ran two minutes, then stopped at thermal (exit 2); now thermal
     is skipped, said on stderr before the first figure, and the rest runs."""
-    from replicate import cli as cli_module
-    from replicate import registry
+    from replicate import batch, registry
     from replicate.commands import solve, thermal
 
     ran = []
@@ -256,8 +254,8 @@ def test_all_with_a_model_a_command_cannot_take_skips_it_before_any_work(tmp_pat
         return {"seconds": 0.0, "warnings": [], "outputs": {}}
 
     monkeypatch.setattr(registry, "registry", lambda: [solve.SPEC, thermal.SPEC])
-    monkeypatch.setattr(cli_module, "run_figure", run_figure)
-    res = run_cli(["all", "--model", "published", "--out", str(tmp_path)])
+    monkeypatch.setattr(batch, "run_figure", run_figure)  # all runs figures through batch
+    res = run_cli(["all", "--model", "published", "--workers", "1", "--out", str(tmp_path)])
     assert res.code == 0, res.err
     assert ran == [("solve", "published")]
     assert len(res.err) == 1 and res.err[0].startswith("Warning: skipping thermal")

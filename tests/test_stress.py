@@ -19,6 +19,9 @@ QUICK = SolverSettings(tol=1e-3, max_nodes=10000, max_seconds=20.0)
     dict(pole_offset=1e-7),
     dict(pole_offset=1e-3),  # the largest allowed at r0 = 20 nm (1e-2 is refused, below)
     dict(sharpness=200.0),
+    # a pathological case until the fail-fast solver (issue 26): its cold solve now diverges
+    # detectably at once and the homotopy converges in ~0.9 s (verified 1.6e-7)
+    dict(sharpness=1000.0),
     dict(domain_area=1e5),
     stress.CORNERS["paper stiff-low-tension"],
 ], ids=lambda c: ",".join(f"{k}={v:g}" for k, v in c.items()))
@@ -32,7 +35,6 @@ def test_extreme_case_converges(changes):
 
 @pytest.mark.parametrize("changes,settings", [
     (dict(lambda0=0.0), SolverSettings(tol=1e-3, max_seconds=1.0)),
-    (dict(sharpness=1000.0), SolverSettings(tol=1e-3, max_seconds=1.0)),
     (dict(d0=0.08), SolverSettings(tol=1e-3, max_seconds=1.0)),
     (dict(lambda0=0.05), SolverSettings(tol=1e-4, n_initial=30, max_nodes=40)),
 ])
@@ -50,9 +52,11 @@ def test_time_limit_caps_the_whole_solve():
     import time
 
     t0 = time.perf_counter()
+    # lambda0 = 0 fails on its own after ~0.5 s since the fail-fast solver (issue 26): a cap
+    # well below that
     with pytest.raises(TimeLimit):
         equilibrium(stress.BASE.with_(lambda0=0.0),
-                    settings=SolverSettings(tol=1e-3, max_seconds=0.5))
+                    settings=SolverSettings(tol=1e-3, max_seconds=0.2))
     assert time.perf_counter() - t0 < 3.0
 
 

@@ -220,10 +220,14 @@ def failure(record: dict) -> str:
 def report(record: dict) -> str:
     r = record["result"]
     verdict = "all agree" if r["agree"] else "DISAGREE"
-    times = "\n".join(f"{c['case']:<22} run time: project {c['project_seconds']:.2f} s, "
-                      f"AUTO {c['auto_seconds']:.2f} s; CPU: project "
-                      f"{c.get('project_cpu_seconds', float('nan')):.2f} s, AUTO "
-                      f"{c.get('auto_cpu_seconds', float('nan')):.2f} s" for c in r["cases"])
+    def seconds(c: dict, key: str) -> str:  # a time not measured is null in the run record
+        value = c.get(key)
+        return "n/a" if value is None else f"{value:.2f} s"
+
+    times = "\n".join(f"{c['case']:<22} run time: project {seconds(c, 'project_seconds')}, "
+                      f"AUTO {seconds(c, 'auto_seconds')}; CPU: project "
+                      f"{seconds(c, 'project_cpu_seconds')}, AUTO "
+                      f"{seconds(c, 'auto_cpu_seconds')}" for c in r["cases"])
     return (f"{r['table']}\n{times}\ncrosscheck: {verdict} to {r['rtol']:g} ({len(r['cases'])} "
             f"cases), {record['seconds']:.1f} s -> {record['outputs']['csv']}")
 
