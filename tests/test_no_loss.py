@@ -221,6 +221,7 @@ def test_the_ledgers_files_are_members_of_its_set(quick_all):
 def test_all_holds_its_folder_for_its_whole_run(tmp_path, monkeypatch):
     """Between two figures another process cannot take the folder (on main `all` took the
     lock per figure, so another run could slip in between)."""
+    from replicate import cli as cli_module
     from replicate import registry
     from replicate.commands import solve
 
