@@ -16,8 +16,9 @@ from ..model import ParameterError, Params
 from ..parameters import NAMES, columns, parameter, value_range
 from ..solver import Solution, SolveError, SolverSettings
 from .cusp import CuspPoint, refine_cusp
-from .points import FoldPoint, Pair, start_folds
+from .points import FoldPoint, Pair
 from .refine import tightened_point
+from .start import start_folds
 from .trace import PASSED_CUSP, TraceSettings, p2_turns, progress_line, trace_piece
 
 #: Columns of :attr:`FoldCurve.table` besides the four parameter columns.

@@ -12,8 +12,9 @@ from ..model import Params
 from ..parameters import parameter
 from ..solver import Solution, SolverSettings, solve_controlled
 from .curve import FoldCurve, fold_curve, fold_names, on_line
-from .points import FoldPoint, Pair, fold_at_value, start_folds
+from .points import FoldPoint, Pair, fold_at_value
 from .refine import tightened_point
+from .start import start_folds
 
 
 def folds_at(curve: FoldCurve, value2: float, tight: bool = True) -> dict[str, FoldPoint]:
