@@ -201,7 +201,7 @@ def plot(data: FigureData):
     drawing.panel_title(diff, "relative difference")
     ok = data.meta["result"]["agree"]
     fig.suptitle(f"The project's folds against AUTO-07p's limit points: "
-                 f"{'all agree' if ok else 'DISAGREE'} to {rtol:g} (table: docs/accuracy.md)",
+                 f"{'all agree' if ok else 'DISAGREE'} to {rtol:g} (table: docs/computing.md)",
                  fontsize=8)
     drawing.place_legends(fig)
     return fig
