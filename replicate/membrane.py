@@ -24,6 +24,7 @@ from .bvp import moved_nodes
 from .continuation import MIN_STEP_FRACTION, CurveAnalysis, StepSize, SweepPoint, march
 from .continuation.analysis import refine_fold
 from .energy import grand_potential_pN_nm, min_second_variation
+from .foldsystem.refine import fold_of_trace, tightened
 from .model import ParameterError, Params
 from .parameters import Parameter, parameter
 from .solver import (
@@ -153,11 +154,9 @@ class Family:
 
     def fold(self, points: Sequence[continuation.Point]) -> tuple[Solution, int]:
         """The fold next to the middle one of three traced points, to 1e-8
-        (:func:`replicate.foldcurve.refine.fold_of_trace`: the extended BVP, then a tight solve
+        (:func:`replicate.foldsystem.refine.fold_of_trace`: the extended BVP, then a tight solve
         at its tip height); where the extended solve fails, located by the core's bounded
         search in height instead and then solved tight the same way."""
-        from .foldcurve.refine import fold_of_trace, tightened  # foldcurve builds on this
-
         try:
             return fold_of_trace(self.base, self.param, self.settings, points), 2
         except SolveError:

@@ -2,7 +2,7 @@
 transitions, hysteresis and stability (the cusp: tests/test_foldcurve.py).
 
 Measured accuracy of located values (lambda0 curves at kappa 168): fold values, solved tight
-at the fold (replicate.foldcurve.refine), differ from those of a trace at tol 1e-7 by <= 5e-9
+at the fold (replicate.foldsystem.refine), differ from those of a trace at tol 1e-7 by <= 5e-9
 (relative) at tol 1e-4 and 1e-3 alike; the steepest point by 1e-7 between tolerances and ~1e-4
 with the trace step (spline through points <= 6 nm apart). Regression tolerances below are set
 from these numbers.

@@ -4,7 +4,7 @@ Fig 8 helper and ``replicate folds`` / ``replicate cusp``.
 Measured (tol 1e-4, published model, kappa 168, coat 37,700 nm^2):
 - the fold curve in (lambda0, D0) passes through the folds that the one-parameter trace
   (membrane.curve: continuation.trace + analyse) finds, both solved tight at the fold
-  (foldcurve.refine): lambda0 agrees to 1e-8 relative, the tip height to < 1e-3 nm;
+  (foldsystem.refine): lambda0 agrees to 1e-8 relative, the tip height to < 1e-3 nm;
 - the cusp of the lambda0 folds lies at D0 = 0.0154561677 1/nm (solved tight: tol 1e-4
   0.01545616768, a search at tol 1e-7 0.01545616768, 3e-10 apart). The
   bisection over nine traced curves that it replaces (its regression fixture

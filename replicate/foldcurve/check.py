@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..bvp import t_of_area
+from ..foldsystem.extended import Arclength, ExtendedProblem
+from ..foldsystem.points import FoldPoint
 from ..parameters import parameter
-from .extended import Arclength, ExtendedProblem
-from .points import FoldPoint
 
 
 def extended_jacobian_check(point: FoldPoint, p1: str, p2: str, n_sample: int = 60,

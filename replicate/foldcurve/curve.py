@@ -12,12 +12,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pandas as pd
 
+from ..foldsystem.points import FoldPoint, Pair
+from ..foldsystem.refine import tightened_point
 from ..model import ParameterError, Params
 from ..parameters import NAMES, columns, parameter, value_range
 from ..solver import Solution, SolveError, SolverSettings
 from .cusp import CuspPoint, refine_cusp
-from .points import FoldPoint, Pair
-from .refine import tightened_point
 from .start import start_folds
 from .trace import PASSED_CUSP, TraceSettings, p2_turns, progress_line, trace_piece
 
@@ -138,7 +138,7 @@ def fold_curve(
 ) -> FoldCurve:
     """The fold curve (phase boundary) of the curves in ``p1`` as ``p2`` varies over
     ``p2_range``, by continuation of the extended BVP (module docstring), every point solved
-    tight at the end (:func:`replicate.foldcurve.refine.tightened_point`: p1 within 1e-8 of
+    tight at the end (:func:`replicate.foldsystem.refine.tightened_point`: p1 within 1e-8 of
     the fold's at that p2) unless ``tight`` is False (then to ~1e-6 at tol 1e-4: curves that
     are only drawn or interpolated).
 

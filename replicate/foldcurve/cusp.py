@@ -10,9 +10,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..foldsystem.points import FoldPoint, Pair, at_height
+from ..foldsystem.refine import tightened_at_height
 from ..solver import SolveError
-from .points import FoldPoint, Pair, at_height
-from .refine import tightened_at_height
 from .trace import TraceSettings
 
 
@@ -60,7 +60,7 @@ def _tight_vertex(pair: Pair, near: FoldPoint, rounds: int = 3
     """The cusp solved tight. p2 along the fold curve is flat there (its curvature is ~9e-4
     of p2 per nm^2), so the vertex of the parabola through points at the solver's tolerance
     (noise ~1e-7 of p2) is uncertain by ~0.02 nm, which is 1e-7 in p2. Three tight solves
-    (:func:`replicate.foldcurve.refine.tightened_at_height`) at the vertex and
+    (:func:`replicate.foldsystem.refine.tightened_at_height`) at the vertex and
     :data:`TIGHT_SPAN_NM` either side place it to ~1e-5 nm (recentred while it moves by more
     than the span, at most ``rounds`` times), and a fourth solves it there. Returns that
     point, the vertex's last move (nm), the curvature d2 p2 / dl2 and the solves made."""

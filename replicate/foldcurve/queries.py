@@ -8,19 +8,19 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..continuation import Fold
+from ..foldsystem.points import FoldPoint, Pair, fold_at_value
+from ..foldsystem.refine import tightened_point
 from ..model import Params
 from ..parameters import parameter
 from ..solver import Solution, SolverSettings, solve_controlled
 from .curve import FoldCurve, fold_curve, fold_names, on_line
-from .points import FoldPoint, Pair, fold_at_value
-from .refine import tightened_point
 from .start import start_folds
 
 
 def folds_at(curve: FoldCurve, value2: float, tight: bool = True) -> dict[str, FoldPoint]:
     """The folds of ``curve`` at ``p2 = value2`` (physical units), each solved exactly (13-BC
     extended BVP, p1 unknown) from the two traced points of its fold that bracket the value,
-    then solved tight (:func:`replicate.foldcurve.refine.tightened_point`: within 1e-8) unless
+    then solved tight (:func:`replicate.foldsystem.refine.tightened_point`: within 1e-8) unless
     ``tight`` is False; on the lines of the (lambda0, kappa) plane the state of the line,
     rescaled.
 

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from .. import continuation
 from ..continuation.analysis import extrema, refine_fold
+from ..foldsystem.extended import NULL_NORM
+from ..foldsystem.points import FoldPoint, Pair, fold_from_points, solve_point
 from ..membrane import Family
 from ..model import Z
 from ..solver import SolveError, solve_controlled
-from .extended import NULL_NORM
-from .points import FoldPoint, Pair, fold_from_points, solve_point
 
 #: Points of the one-parameter start trace before it is searched for two folds; the whole
 #: range is traced only if they are not there (the tube-side tail costs more than the folds).

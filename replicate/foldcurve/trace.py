@@ -13,11 +13,11 @@ import numpy as np
 
 from .. import progress
 from ..continuation import StepSize
+from ..foldsystem.extended import Arclength
+from ..foldsystem.points import FoldPoint, Pair, combine, d_at, fold_at_value, lagrange, solve_point
 from ..model import Dimensionless
 from ..parameters import parameter
 from ..solver import SolveError
-from .extended import Arclength
-from .points import FoldPoint, Pair, combine, d_at, fold_at_value, lagrange, solve_point
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """Folds to 1e-8: a fold located at the solver's tolerance, solved again at a tight one.
 
 A fold of the curve in p1 is first solved exactly, at the run's tolerance, on the extended
-BVP (:func:`~replicate.foldcurve.points.fold_from_points`, from three traced points around
+BVP (:func:`~replicate.foldsystem.points.fold_from_points`, from three traced points around
 it): that fixes its tip height to ~1e-5 nm. The parameter is stationary in the tip height
 there, so one tip-height-controlled solve at that height, at the fold tolerance
 :data:`FOLD_TOL` on the state's mesh refined :data:`FOLD_REFINE` times, gives p1 at the fold
@@ -50,7 +50,7 @@ def tightened(state: Solution, param: str, settings: SolverSettings) -> Solution
 
 
 def single_pair(base: Params, param: str, settings: SolverSettings) -> Pair:
-    """A :class:`~replicate.foldcurve.points.Pair` for the folds of the one curve in ``param``
+    """A :class:`~replicate.foldsystem.points.Pair` for the folds of the one curve in ``param``
     at ``base`` (its second parameter, which never varies, is the first registered one
     carried by another BVP unknown)."""
     unknown = parameter(param).unknown

@@ -1,6 +1,7 @@
 """Fold points: the pair of parameters of a fold curve, one point of the curve solved from a
 guess, guesses combined from earlier points on edge-aligned nodes, and the fold at a given
-value of either parameter (the folds of a traced curve to start from: :mod:`.start`).
+value of either parameter (the folds of a traced curve to start from:
+:mod:`replicate.foldcurve.start`).
 """
 
 from __future__ import annotations
