@@ -343,7 +343,7 @@ def line_problem(task: Task, result: dict[str, Any]) -> str:
 #: this one: the cache key hashes their source (the tables, the figure, the drawing, the claims
 #: ledger and the CLI do not compute a line: editing them leaves the cached lines valid).
 CORE_MODULES = ("model", "parameters", "bvp", "solver", "energy", "membrane", "continuation",
-                "foldcurve")
+                "foldsystem", "foldcurve")
 
 
 def core_files() -> list[Path]:
