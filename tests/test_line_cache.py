@@ -84,6 +84,7 @@ def test_the_cache_key_covers_the_numerical_modules_and_resolutions_do_not_colli
     names = {f.relative_to(ROOT / "replicate").as_posix() for f in phase_grid.core_files()}
     for module in ("energy.py", "bvp.py", "solver.py", "model.py", "membrane.py", "parameters.py",
                    "continuation/trace.py", "continuation/sweep.py", "foldcurve/__init__.py",
+                   "foldsystem/extended.py", "foldsystem/refine.py",
                    "phase_grid.py"):
         assert module in names
     # what draws, tabulates or reads lines does not compute one: editing it keeps the cache
