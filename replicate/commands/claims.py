@@ -65,7 +65,8 @@ def compute(cfg: RunConfig, studies: dict | None = None) -> FigureData:
         "sources": {"read": src.read, "recomputed": src.recomputed,
                     "computed_here": sorted(src.seconds)},
         "computation_seconds": src.seconds,
-        "computed": src.computed,
+        # by key: in `replicate all` the computations finish in any order (replicate.batch)
+        "computed": dict(sorted(src.computed.items())),
         "rules": {"aggregation": "every item agrees: reproduced; at least half: partly; "
                                  "fewer: contradicted; nothing readable: not_testable",
                   "thresholds": {k: {"value": v, "why": why}
@@ -74,7 +75,7 @@ def compute(cfg: RunConfig, studies: dict | None = None) -> FigureData:
     }
     files = {"csv_findings": (FINDINGS_CSV, findings_csv),
              "markdown": (CLAIMS_MD, ledger.claims_markdown(claims_read, findings_read))}
-    return FigureData(table, meta, dict(src.tables), files, companions)
+    return FigureData(table, meta, dict(sorted(src.tables.items())), files, companions)
 
 
 def check(cfg: RunConfig) -> None:
