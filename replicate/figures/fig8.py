@@ -288,9 +288,11 @@ def compute(cfg: RunConfig) -> FigureData:
         raise FigureError(f"{len(report.missing)} grid lines not computed (limit); "
                           "rerun to finish")
     kept, kept_results, kept_bounds = cached_other_planes(cfg, ps, n)
-    boundaries = {name[:-len("_boundary")]: b for name, b in
-                  {**bounds.results, **kept_bounds}.items()}
-    ps = tuple(p for p in planes(cfg.model) if p.name in boundaries)
+    found = {name[:-len("_boundary")]: b for name, b in
+             {**bounds.results, **kept_bounds}.items()}
+    ps = tuple(p for p in planes(cfg.model) if p.name in found)
+    # in the planes' order, not the order their workers finished in
+    boundaries = {p.name: found[p.name] for p in ps}
     lines += kept
     report.results.update(kept_results)
     table, failed, folds = tables(lines, report.results, {p.name: p.direction for p in ps})
