@@ -120,8 +120,10 @@ SPEC = FigureSpec(
         Option("hi", "float", None, "High end of the range (units of the parameter) "
                "[default: the paper's range].", cli_name="--to"),
         *physics_options(),
-        Option("stability", "flag", True, "Also compute the second variation of the energy at "
-               "every point (--no-stability: skip it).", cli_name="--stability/--no-stability"),
+        Option("stability", "flag", True, "Also compute the second variation of the energy "
+               "(its smallest eigenvalue) at the ends of each segment between folds, bisected "
+               "where they differ in sign (--no-stability: skip it).",
+               cli_name="--stability/--no-stability"),
         Option("allow_partial", "flag", False, "Keep a curve that stopped short of the range "
                "(otherwise an error, exit status 1)."),
     ),
