@@ -184,7 +184,8 @@ def curve(base: Params, param: str, lo: float, hi: float,
           on_point: Callable[[continuation.Point], None] | None = None) -> CurveAnalysis:
     """The solution curve in ``param`` over [lo, hi], traced through its folds by tip-height
     control and analysed (folds, transition, bistable window, Maxwell point; the second
-    variation at the ends of each segment between folds with ``stability``). See :func:`replicate.continuation.trace`."""
+    variation at the ends of each segment between folds with ``stability``). See
+    :func:`replicate.continuation.trace`."""
     family = Family(base, param, settings or SolverSettings())
     q = parameter(param)
     with progress.stage(f"trace in {q.symbol}", unit="pt") as line:
