@@ -11,8 +11,10 @@ too; the ledger then judges in this process with those results adopted
 
 Each output is what the serial run makes: a figure's numbers do not depend on the process
 that computed them. Run facts (times, the command) go to each figure's run record as before.
-Worker processes hold no lock of their own: this process holds ``--out`` for the whole run
-(:func:`replicate.pipeline.holding`). Ctrl-C or SIGTERM terminates the workers at once; a
+Worker processes take no lock of their own: this process holds ``--out`` for the whole run
+(:func:`replicate.pipeline.holding`) and each worker joins it (:func:`replicate.output.join_held`:
+the files it makes are journaled into the holder's lock file, so a killed run's leftovers are
+removed by the next holder). Ctrl-C or SIGTERM terminates the workers at once; a
 figure that fails stops the run with its error, as in the serial run.
 """
 
