@@ -266,3 +266,26 @@ def test_all_with_a_model_a_command_cannot_take_skips_it_before_any_work(tmp_pat
     one_error_line(run_cli(["thermal", "--model", "published", "--out", str(tmp_path)]), 2,
                    "--model variational")
     assert time.perf_counter() - t0 < 1.0
+
+
+def test_a_worker_journals_into_the_holders_lock(tmp_path):
+    """`replicate all`'s workers take no lock: a worker process joins the holder's
+    (output.join_held), so the temporary files it makes are in the journal the next holder
+    reads; a worker never joins through a link."""
+    out = tmp_path / "out"
+    worker = ("import sys\nfrom pathlib import Path\nfrom replicate import output\n"
+              "output.join_held(sys.argv[1])\n"
+              "output._journal(Path(sys.argv[1]) / 'data' / '.fig2.csv.0123abcd.tmp')\n")
+    with output.folder_lock(out):
+        (out / "data").mkdir(exist_ok=True)
+        subprocess.run([sys.executable, "-c", worker, str(out)], env=ENV, check=True, timeout=60)
+        output._journal(out / "data" / ".fig3.csv.89abcdef.tmp")  # the holder's, after it
+        journal = (out / output.LOCK_NAME).read_text().splitlines()
+    assert journal[0] == f"pid {os.getpid()}"
+    assert journal[1:] == ["data/.fig2.csv.0123abcd.tmp", "data/.fig3.csv.89abcdef.tmp"]
+    linked = tmp_path / "linked"
+    linked.mkdir()
+    (linked / output.LOCK_NAME).symlink_to(tmp_path / "notes.txt")
+    with pytest.raises(output.OutputError, match="symbolic link"):
+        output.join_held(linked)
+    assert not (tmp_path / "notes.txt").exists()
