@@ -275,17 +275,30 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` so that a reader never sees a half-written file: into a new
-    temporary file beside it (:func:`write_new`), then renamed over it (a link there is
+    temporary file beside it (:func:`write_beside`), then renamed over it (a link there is
     replaced, never followed)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = _new_name(path, TEMP_SUFFIX)
+    tmp = write_beside(path, data)
     try:
-        write_new(tmp, data)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
             tmp.unlink()
         raise
+
+
+def write_beside(final: Path, data: bytes) -> Path:
+    """``data`` in a new temporary file beside ``final`` (its folder made if missing; the name
+    journalled, :func:`_new_name`; never through a link, :func:`write_new`), removed again if
+    writing fails; its path."""
+    final.parent.mkdir(parents=True, exist_ok=True)
+    tmp = _new_name(final, TEMP_SUFFIX)
+    try:
+        write_new(tmp, data)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    return tmp
 
 
 def write_new(path: Path, data: bytes) -> None:
@@ -497,17 +510,9 @@ class OutputSet:
         """``data`` in a new temporary file beside ``final`` (journalled, never through a
         link); its path."""
         try:
-            final.parent.mkdir(parents=True, exist_ok=True)
-            tmp = _new_name(final, TEMP_SUFFIX)
-            try:
-                write_new(tmp, data)
-            except BaseException:
-                with contextlib.suppress(OSError):
-                    tmp.unlink()
-                raise
+            return write_beside(final, data)
         except OSError as exc:
             raise OutputError(f"cannot write {final} ({exc.strerror or exc})") from None
-        return tmp
 
     def _stage(self, key: str, final: Path, data: bytes) -> Path:
         self._staged[key] = (self._write_staged(final, data), final, sha256(data))
