@@ -546,14 +546,14 @@ class TimeLimit(SolveError):
     """The wall-time cap ``SolverSettings.max_seconds`` was exceeded."""
 
 
-#: A Newton iteration on a refined mesh (solve_bvp's second mesh or later, at least
-#: STALL_GROWTH times the guess's nodes) whose collocation residual has not halved
-#: (STALL_FACTOR) in STALL_EVALUATIONS trial states while it stays above STALL_FLOOR x tol is
-#: abandoned: the step is going to fail. On the first meshes a stalling Newton is normal (the
-#: mesh refinement then converges): without the growth condition a cold solve of the tube that
-#: converges after 16-24 such trials was stopped at 416 nodes and the solution taken by
-#: another path (tests/test_accuracy.py). Measured on Fig 7 (617 solves): every one of its 81
-#: failing solves is stopped by this rule, none reaches the node cap.
+#: A Newton iteration on a refined mesh (at least STALL_GROWTH times the guess's nodes) whose
+#: collocation residual has not halved (STALL_FACTOR) in STALL_EVALUATIONS trial states while
+#: it stays above STALL_FLOOR x tol is abandoned: the step is going to fail. On the first
+#: meshes a stalling Newton is normal (the mesh refinement then converges): without the growth
+#: condition a cold solve of the tube that converges after 16-24 such trials was stopped at 416
+#: nodes and the solution taken by another path (tests/test_accuracy.py). Measured on Fig 7
+#: (617 solves): every one of its 81 failing solves is stopped by this rule, none reaches the
+#: node cap.
 STALL_EVALUATIONS = 6
 STALL_GROWTH = 1.5
 STALL_FACTOR = 2.0
@@ -571,7 +571,7 @@ class _Watch:
         self.big = 0
         self.tol = tol
         self.last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        self.mesh, self.meshes, self.best, self.since = 0, 0, math.inf, 0
+        self.mesh, self.best, self.since = 0, math.inf, 0
         self.first = 0  # the nodes of the guess's mesh
 
     def seen(self, x: np.ndarray, y: np.ndarray, f: np.ndarray) -> None:
@@ -589,10 +589,9 @@ class _Watch:
         rho = float(np.max(np.abs(col) / (h * (1.0 + np.abs(f)))))
         if x0.size != self.mesh:  # a new mesh: its first state is the interpolated start
             self.mesh, self.best, self.since = x0.size, math.inf, 0
-            self.meshes += 1
             self.first = self.first or x0.size
             return
-        if self.meshes < 2 or x0.size < STALL_GROWTH * self.first:
+        if x0.size < STALL_GROWTH * self.first:  # the guess's mesh, or not refined far yet
             return
         if rho < self.best / STALL_FACTOR:
             self.best, self.since = rho, 0
