@@ -49,16 +49,9 @@ from ..schemas import BOOLEAN, NUMBER, STRING, array, obj
 #: The agreement asked for: every fold's lambda0 within this relative difference of AUTO's
 #: (AUTO-07p's own accuracy at NTST 400, NCOL 4 is ~1e-9; the project's folds, solved tight at
 #: the fold, are within 5e-9 of a trace at tol 1e-7 at the default tol 1e-4 and at --quick's
-#: 1e-3 alike: measured 1.8e-9 ... 3.1e-9 against AUTO at either).
+#: 1e-3 alike: measured 1.8e-9 ... 3.1e-9 against AUTO at either). One tolerance for both:
+#: --quick's settings meet it too.
 RTOL = 1e-7
-#: The same for ``--quick`` (its folds are solved tight too: the tolerance its settings meet).
-QUICK_RTOL = 1e-7
-
-
-def rtol_of(cfg: RunConfig) -> float:
-    """The agreement a run is judged at: :data:`QUICK_RTOL` with ``--quick``, else
-    :data:`RTOL`."""
-    return QUICK_RTOL if cfg.quick else RTOL
 
 #: Columns that are empty on the row of a case without folds.
 FOLD_COLUMNS = ("project_lambda0_pN_per_nm", "auto_lambda0_pN_per_nm", "rel_diff",
@@ -111,7 +104,7 @@ def compute(cfg: RunConfig) -> FigureData:
     if reason:
         raise FigureError(f"AUTO cross-check unavailable: {reason}")
     table, summaries = [], []
-    rtol = rtol_of(cfg)
+    rtol = RTOL
     for case in cases(cfg):
         try:
             check = cross_check(case.base, case.lo, case.hi, cfg.settings)
