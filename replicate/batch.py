@@ -12,10 +12,11 @@ too; the ledger then judges in this process with those results adopted
 Each output is what the serial run makes: a figure's numbers do not depend on the process
 that computed them. Run facts (times, the command) go to each figure's run record as before.
 Worker processes take no lock of their own: this process holds ``--out`` for the whole run
-(:func:`replicate.pipeline.holding`) and each worker joins it (:func:`replicate.output.join_held`:
-the files it makes are journaled into the holder's lock file, so a killed run's leftovers are
-removed by the next holder). Ctrl-C or SIGTERM terminates the workers at once; a
-figure that fails stops the run with its error, as in the serial run.
+(:func:`replicate.output.folder_lock`) and each worker joins it
+(:func:`replicate.output.join_held`: the files it makes are journaled into the holder's lock
+file, so a killed run's leftovers are removed by the next holder). Ctrl-C or SIGTERM
+terminates the workers at once; a figure that fails stops the run with its error, as in the
+serial run.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from . import output, pipeline, progress
+from . import output, progress
 from .parallel import _exit_with_parent, _terminate_pool
 from .pipeline import FigureSpec, RunConfig, run_figure
 from .solver import COUNTS
@@ -139,7 +140,7 @@ def run_all(specs: Sequence[FigureSpec], configs: dict[str, RunConfig], out: str
         if on_done is not None:
             on_done(name, record)
 
-    with pipeline.holding(out):
+    with output.folder_lock(out):
         studies: dict[str, Any] = {"memo": {}, "tables": {}, "computed": {}, "seconds": {}}
         if workers > 1 and len(names) > 1:
             claims_cfg = configs.get(LEDGER)

@@ -259,11 +259,6 @@ def run_figure(spec: FigureSpec, cfg: RunConfig, out: str | Path = ".",
             raise
 
 
-def holding(out: str | Path):
-    """:func:`replicate.output.folder_lock` on ``out`` (re-entrant within this process)."""
-    return output.folder_lock(out)
-
-
 def failed(spec: FigureSpec, record: dict[str, Any]) -> str:
     """Why a finished run of ``spec`` failed ("" if it did not; :attr:`FigureSpec.failure`)."""
     return spec.failure(record) if spec.failure is not None else ""

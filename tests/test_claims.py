@@ -18,7 +18,7 @@ from replicate.ledger.claim import Claim, line_ranges
 from replicate.ledger.readings import reading
 from replicate.ledger.source import cited, paper_lines, paper_path
 from replicate.output import read_csv_text
-from replicate.pipeline import RunConfig, holding
+from replicate.pipeline import RunConfig
 from replicate.solver import SolverSettings
 from replicate.studies import crossings, fold_pair
 
@@ -302,7 +302,7 @@ def test_missing_output_is_recomputed_into_out(tmp_path):
     run's settings), while the ledger's own run holds the folder."""
     cfg = RunConfig(quick=True, settings=SolverSettings(tol=1e-3), out=tmp_path)
     src = ledger.Sources(cfg)
-    with holding(tmp_path):
+    with output.folder_lock(tmp_path):
         data = src.output("fig2")
     assert src.recomputed == ["fig2"]
     assert (tmp_path / "data" / "fig2.csv").is_file()
