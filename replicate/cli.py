@@ -375,7 +375,8 @@ def all_cmd(model, quick, tol, out, replot_only, quiet, verbose, workers) -> Non
                 for name, record in run_all(specs, configs, out,
                                             workers or default_workers(), done):
                     times.append((name, record["seconds"]))
-                    failures += [why for why in [failed(by_name[name], record)] if why]
+                    if why := failed(by_name[name], record):
+                        failures.append(why)
     width = max((len(n) for n, _ in times), default=6)
     click.echo(f"{'figure':<{width}}  seconds")
     for name, seconds in times:
