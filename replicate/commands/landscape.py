@@ -19,7 +19,6 @@ condition throughout (docs/landscape.md).
 
 from __future__ import annotations
 
-import functools
 import time
 
 import numpy as np
@@ -76,14 +75,13 @@ def _fit_exponent(x: list[float], y: list[float]) -> float | None:
     return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0]) if ok.sum() >= 3 else None
 
 
-@functools.lru_cache(maxsize=8)
 def lambda0_curve(model: str, kappa: float, settings: SolverSettings) -> CurveAnalysis:
     """The traced lambda0 curve of these conditions at ``kappa`` over LAMBDA_RANGE (scaled by
-    kappa / 168). Kept for the process: ``thermal`` draws the same curve after ``landscape``
-    in ``replicate all``, and a curve is a frozen record nobody changes."""
+    kappa / 168), kept for the process (:func:`replicate.membrane.traced`): ``thermal`` draws
+    the same curve after ``landscape`` when they run in one process."""
     scale = kappa / KAPPA
-    return membrane.curve(_conditions(model, kappa), "lambda0", LAMBDA_RANGE[0] * scale,
-                          LAMBDA_RANGE[1] * scale, settings)
+    return membrane.traced(_conditions(model, kappa), "lambda0", LAMBDA_RANGE[0] * scale,
+                           LAMBDA_RANGE[1] * scale, settings)
 
 
 def barrier_series(model: str, kappa: float, fractions, settings: SolverSettings
