@@ -36,6 +36,7 @@ from typing import Literal
 
 import numpy as np
 import pandas as pd
+from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq, minimize_scalar
 
 from . import model, progress
@@ -266,14 +267,15 @@ class Zero:
 def refine_zero(family: PullFamily, lo: Solution, hi: Solution, rtol: float = 1e-9
                 ) -> Solution:
     """The zero of f(l) between two states of opposite force, by Brent's method in l (each
-    evaluation a force-controlled solve warm-started from the nearest state so far)."""
+    evaluation a force-controlled solve warm-started from the nearest state so far; the two
+    ends are not solved again)."""
     ends = [lo, hi]
-    cache: dict[float, Solution] = {}
+    cache: dict[float, Solution] = {lo.length_nm: lo, hi.length_nm: hi}  # Brent starts there
 
     def f(height: float) -> float:
-        s = family.near(height, ends + list(cache.values()))
-        cache[height] = s
-        return s.pole_force_tilde
+        if height not in cache:
+            cache[height] = family.near(height, list(cache.values()))
+        return cache[height].pole_force_tilde
 
     if lo.pole_force_tilde * hi.pole_force_tilde > 0:
         raise ValueError("refine_zero needs a bracket with a sign change of f")
@@ -420,17 +422,53 @@ def family_zeros(curve: CurveAnalysis, lambda0: float, settings: SolverSettings 
     return out
 
 
-#: Tip-height accuracy (nm) of the free states that centre the brackets of the zeros of f in
-#: :func:`barrier_at` (the brackets are min(1e-3 l, 0.3 x the gap to the next zero) wide).
+def free_heights_nm(curve: CurveAnalysis, lambda0: float) -> list[float]:
+    """Estimated tip heights (nm) of the free states at ``lambda0`` (pN/nm) on a traced lambda0
+    curve, without a solve: where a cubic spline of lambda0 in l through the curve's points
+    (its refined folds included) crosses ``lambda0``, in order of l."""
+    h, v = curve.branch.heights, curve.branch.values
+    keep = np.concatenate([[True], np.diff(h) > 1e-9])  # a fold merged onto a traced point
+    roots = CubicSpline(h[keep], v[keep] - lambda0).roots(extrapolate=False)
+    return sorted({float(r) for r in roots})
+
+
+def _bracket(family: PullFamily, centre_nm: float, delta_nm: float, warm: Solution
+             ) -> tuple[Solution, Solution]:
+    """Force-controlled states at ``centre_nm`` -+ ``delta_nm`` (nm), warm from ``warm``.
+
+    Raises:
+        SolveError: when f does not change sign between them."""
+    lo = family.solve_at_height(centre_nm - delta_nm, warm)
+    hi = family.solve_at_height(centre_nm + delta_nm, lo)
+    if lo.pole_force_tilde * hi.pole_force_tilde > 0:
+        raise SolveError(family.params, f"no sign change of f within {delta_nm:.3g} nm of the "
+                                        f"free state at l = {centre_nm:.4f} nm")
+    return lo, hi
+
+
+def _brackets(family: PullFamily, centres: Sequence[float], warm: Sequence[Solution]
+              ) -> list[tuple[Solution, Solution]]:
+    """A bracket of the zero of f about each of three free-state heights ``centres`` (nm):
+    min(1e-3 l, 0.3 x the gap to the next free state) to each side."""
+    out = []
+    for k, (centre, state) in enumerate(zip(centres, warm, strict=True)):
+        gap = min(abs(centre - centres[j]) for j in range(3) if j != k)
+        out.append(_bracket(family, centre, min(1e-3 * centre, 0.3 * gap), state))
+    return out
+
+
+#: Tip-height accuracy (nm) of the lambda0 family's free states when they centre the brackets
+#: of the zeros of f in :func:`barrier_at` (the brackets are +-0.1 nm and more wide).
 BRACKET_XTOL_NM = 1e-3
 
 
 def barrier_at(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | None = None,
                edge: Edge = "natural", n_gauss: int = 12) -> Barrier:
     """Barriers at ``lambda0`` (pN/nm) inside the bistable window of a traced lambda0 ``curve``
-    (settings: the curve's unless given): the three free states of the lambda0 family
-    (:func:`family_zeros`) bracket the zeros of f, which are refined by Brent's method on f(l);
-    then :func:`barrier_from_zeros`.
+    (settings: the curve's unless given): the three free states, estimated on the curve
+    (:func:`free_heights_nm`), bracket the zeros of f, which are refined by Brent's method on
+    f(l); then :func:`barrier_from_zeros`. Where an estimate's bracket holds no sign change
+    of f, the free states of the lambda0 family (:func:`family_zeros`) centre the brackets.
 
     Raises:
         ValueError: when there are not three free states (outside the window).
@@ -438,24 +476,24 @@ def barrier_at(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | 
     """
     settings = settings or curve.problem.settings
     family = PullFamily(curve.problem.base.with_(lambda0=lambda0), settings, edge)
-    # the free states only centre the brackets of the zeros of f (+-0.1 nm and more): 1e-3 nm
-    free = family_zeros(curve, lambda0, settings, rtol=1e-9, xtol_nm=BRACKET_XTOL_NM)
-    if len(free) != 3:
-        raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(free)} free states, not 3 "
+    centres = free_heights_nm(curve, lambda0)
+    if len(centres) != 3:
+        raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(centres)} free states, not 3 "
                          "(outside the bistable window?)")
-    lengths = [s.length_nm for s in free]
-    states, slopes = [], []
-    for k, sol in enumerate(free):
-        gap = min(abs(lengths[k] - lengths[j]) for j in range(3) if j != k)
-        delta = min(1e-3 * lengths[k], 0.3 * gap)
-        guess = family.solve_at_height(sol.length_nm, sol)
-        lo = family.solve_at_height(sol.length_nm - delta, guess)
-        hi = family.solve_at_height(sol.length_nm + delta, guess)
-        if lo.pole_force_tilde * hi.pole_force_tilde > 0:
-            raise SolveError(family.params, f"no sign change of f within {delta:.3g} nm of the "
-                                            f"free state at l = {sol.length_nm:.4f} nm")
-        states.append(refine_zero(family, lo, hi))
-        slopes.append((force_pN(hi) - force_pN(lo)) / (2 * delta))
+    nearest = [min(curve.branch.points, key=lambda p, c=c: abs(p.height - c)).state
+               for c in centres]
+    try:
+        brackets = _brackets(family, centres, [warm_start(s) for s in nearest])
+    except SolveError:
+        free = family_zeros(curve, lambda0, settings, rtol=1e-9, xtol_nm=BRACKET_XTOL_NM)
+        if len(free) != 3:
+            raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(free)} free states, not 3 "
+                             "(outside the bistable window?)") from None
+        brackets = _brackets(family, [s.length_nm for s in free],
+                             [family.solve_at_height(s.length_nm, s) for s in free])
+    states = [refine_zero(family, lo, hi) for lo, hi in brackets]
+    slopes = [(force_pN(hi) - force_pN(lo)) / (hi.length_nm - lo.length_nm)
+              for lo, hi in brackets]
     return barrier_from_zeros(family, _classify(states, slopes), n_gauss)
 
 
@@ -514,9 +552,10 @@ class Landscape(ForcePath):
 def landscape(params: Params, l_lo_nm: float, l_hi_nm: float,
               settings: SolverSettings | None = None, edge: Edge = "natural",
               start: Solution | None = None, free_start: bool = True, step_nm: float = 2.0,
-              max_step_nm: float = 6.0, n_gauss: int = 12) -> Landscape:
+              max_step_nm: float = 6.0, n_gauss: int = 12, barriers: bool = True
+              ) -> Landscape:
     """Trace f(l) over [l_lo_nm, l_hi_nm] (nm), refine the zeros of f and, when they are dome,
-    saddle and tube, compute the barriers.
+    saddle and tube and ``barriers`` is true, compute the barriers (2 x ``n_gauss`` solves).
 
     The trace starts from ``start`` (default: the free state at ``params``,
     :func:`replicate.membrane.equilibrium`), re-solved under force control at its tip height;
@@ -530,7 +569,7 @@ def landscape(params: Params, l_lo_nm: float, l_hi_nm: float,
     points = trace_between(family, start, l_lo_nm, l_hi_nm, step_nm, max_step_nm)
     zeros = zeros_of(family, points, known=[start.length_nm] if free_start else [])
     barrier = None
-    if [z.kind for z in zeros] == ["dome", "saddle", "tube"]:
+    if barriers and [z.kind for z in zeros] == ["dome", "saddle", "tube"]:
         barrier = barrier_from_zeros(family, zeros, n_gauss)
     return Landscape(params, edge, tuple(points), tuple(zeros), time.perf_counter() - t0,
                      barrier)

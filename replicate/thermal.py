@@ -39,9 +39,10 @@ from scipy.optimize import brentq
 from . import progress
 from .continuation import CurveAnalysis
 from .energy import excess_area_nm2, grand_potential_pN_nm
+from .membrane import warm_start
 from .model import ParameterError
-from .pulling import PullFamily, force_pN, trace_between, trace_pulled
-from .solver import Solution, SolverSettings
+from .pulling import PullFamily, force_pN, trace_pulled
+from .solver import Solution, SolveError, SolverSettings
 
 #: Boltzmann's constant (pN nm / K).
 BOLTZMANN_PN_NM_PER_K = 1.380649e-2
@@ -134,16 +135,61 @@ class PathTrace:
                 CubicSpline(heights, excess)(grid_nm))
 
 
+def path_heights_nm(span_nm: tuple[float, float], step_nm: float,
+                    core_nm: tuple[float, float] | None = None) -> np.ndarray:
+    """Tip heights (nm) over exactly ``span_nm``, evenly spaced at most ``step_nm`` apart, and
+    at most half that inside ``core_nm`` (where the wells and the saddle are)."""
+    lo, hi = span_nm
+    cuts = [lo, *(min(max(c, lo), hi) for c in core_nm or ()), hi]
+    steps = [step_nm, 0.5 * step_nm, step_nm] if core_nm else [step_nm]
+    parts = [np.linspace(a, b, max(1, math.ceil((b - a) / h - 1e-9)) + 1)
+             for a, b, h in zip(cuts[:-1], cuts[1:], steps, strict=True) if b > a]
+    return np.concatenate([parts[0], *(q[1:] for q in parts[1:])])
+
+
+def march_heights(family: PullFamily, heights: np.ndarray, start: Solution) -> list[Solution]:
+    """Force-controlled states at ``heights`` (nm, increasing), marched from ``start`` (any
+    nearby state; first re-solved at the nearest of them) down and up with the secant
+    predictor; a step that fails is marched in smaller steps (:func:`trace_pulled`)."""
+    k = int(np.argmin(np.abs(heights - start.length_nm)))
+    first = family.solve_at_height(float(heights[k]), warm_start(start))
+    out = {k: first}
+    for order in (range(k + 1, heights.size), range(k - 1, -1, -1)):
+        previous, last = None, first
+        for i in order:
+            try:
+                state = family.solve_at_height(float(heights[i]),
+                                               family.predict(previous, last, float(heights[i])))
+            except SolveError:
+                state = trace_pulled(family, last, float(heights[i]), 0.25 * abs(
+                    heights[i] - last.length_nm), abs(heights[i] - last.length_nm))[
+                    -1 if heights[i] > last.length_nm else 0]
+            out[i], previous, last = state, last, state
+    return [out[i] for i in range(heights.size)]
+
+
 def trace_path(curve: CurveAnalysis, lambda0: float, span_nm: tuple[float, float],
-               settings: SolverSettings, max_step_nm: float) -> PathTrace:
+               settings: SolverSettings, max_step_nm: float,
+               core_nm: tuple[float, float] | None = None, along: PathTrace | None = None
+               ) -> PathTrace:
     """The force-controlled path at ``lambda0`` (pN/nm; the other parameters those of the traced
-    lambda0 ``curve``) over exactly ``span_nm`` (nm), started from the curve's state nearest in
-    lambda0."""
+    lambda0 ``curve``) at the tip heights :func:`path_heights_nm` (``span_nm``, ``max_step_nm``,
+    ``core_nm``; nm): marched from the curve's state nearest in lambda0 or, given ``along``
+    (a path at a nearby lambda0 at the same heights), each solved warm from its state at that
+    height (at fixed l the state moves little with lambda0, and its mesh already fits),
+    marched where one of those fails."""
     t0 = time.perf_counter()
     family = PullFamily(curve.problem.base.with_(lambda0=lambda0), settings)
+    heights = path_heights_nm(span_nm, max_step_nm, core_nm)
+    if along is not None and np.array_equal(heights, [s.length_nm for s in along.states]):
+        try:
+            states = [family.solve_at_height(s.length_nm, warm_start(s)) for s in along.states]
+            return PathTrace(family, tuple(states), time.perf_counter() - t0)
+        except SolveError:
+            pass
     start = min(curve.branch.points, key=lambda pt: abs(pt.value - lambda0)).state
-    states = trace_between(family, start, *span_nm, max_step_nm=max_step_nm)
-    return PathTrace(family, tuple(states), time.perf_counter() - t0)
+    return PathTrace(family, tuple(march_heights(family, heights, start)),
+                     time.perf_counter() - t0)
 
 
 @dataclass(frozen=True)
@@ -198,21 +244,26 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
                     kappa_min: float, kbt: float, grow_nm: float = 15.0,
                     min_length_nm: float = 1.0) -> tuple[PathLandscape, list[PathTrace]]:
     """Trace the path at each of ``lambda0s`` (pN/nm, the rigidity of ``curve``) over
-    ``span_nm`` (nm) and widen the span (steps of ``grow_nm``) until at every traced lambda0 the
-    density at both ends of the l grid is below :data:`TAIL_RATIO` of its peak at the smallest
-    rigidity ``kappa_min`` (pN nm; the broadest distribution) and thermal energy ``kbt``
-    (pN nm). Returns the landscape on an l grid of ``step_nm`` and the traces.
+    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense within the
+    fold heights' distance of them; the lowest lambda0 marched, each next solved warm from
+    the last one's states, :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
+    at every traced lambda0 the density at both ends of the l grid is below
+    :data:`TAIL_RATIO` of its peak at the smallest rigidity ``kappa_min`` (pN nm; the broadest
+    distribution) and thermal energy ``kbt`` (pN nm). Returns the landscape on an l grid of ``step_nm`` and the traces.
 
     Raises:
         ParameterError: for the ``published`` model (no energy landscape along the path).
         ValueError: when the span would have to reach below ``min_length_nm``.
     """
     require_landscape_model(curve.problem.base.model)
-    traces = []
+    f1, f2 = (f.height for f in curve.folds[:2]) if len(curve.folds) >= 2 else (None, None)
+    core = None if f1 is None else (f1 - (f2 - f1), f2 + (f2 - f1))
+    traces: list[PathTrace] = []
     with progress.stage("force traces", total=len(lambda0s), unit="lambda0") as line:
-        for lam in lambda0s:
+        for lam in sorted(lambda0s):  # each solved along the last one's tip heights
             line.show(f"lambda0 = {lam:.5g} pN/nm")
-            traces.append(trace_path(curve, lam, span_nm, settings, max_step_nm))
+            traces.append(trace_path(curve, lam, span_nm, settings, max_step_nm, core,
+                                     traces[-1] if traces else None))
             line.advance()
     lo, hi = span_nm
     while True:

@@ -179,7 +179,7 @@ def _profile(params: Params, an: CurveAnalysis, l_lo: float, l_hi: float,
     start = min(an.branch.points, key=lambda pt: abs(pt.value - lam)).state
     t0 = time.perf_counter()
     land = landscape(params, l_lo, l_hi, settings, start=start, free_start=False,
-                     max_step_nm=PROFILE_STEP)
+                     max_step_nm=PROFILE_STEP, barriers=False)  # panel c has its own
     timing.append({"lambda0_pN_per_nm": lam, "seconds": time.perf_counter() - t0,
                    "n_points": len(land.points)})
     return land
@@ -252,7 +252,9 @@ def compute(cfg: RunConfig) -> FigureData:
     checks = []
     bare = []
     for m in (model, "published" if model == "variational" else "variational"):
-        rows, c = bare_rows(m, settings, step)
+        # the other model's curve is not drawn, only its plateau and overshoot are read: the
+        # coarse steps (the end state and the refined peak do not depend on the path's steps)
+        rows, c = bare_rows(m, settings, step if m == model else QUICK_BARE_STEP)
         checks += c
         bare += rows if m == model else []
     meta = {
