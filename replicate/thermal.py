@@ -249,7 +249,8 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
     the last one's states, :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
     at every traced lambda0 the density at both ends of the l grid is below
     :data:`TAIL_RATIO` of its peak at the smallest rigidity ``kappa_min`` (pN nm; the broadest
-    distribution) and thermal energy ``kbt`` (pN nm). Returns the landscape on an l grid of ``step_nm`` and the traces.
+    distribution) and thermal energy ``kbt`` (pN nm). Returns the landscape on an l grid of
+    ``step_nm`` and the traces.
 
     Raises:
         ParameterError: for the ``published`` model (no energy landscape along the path).
