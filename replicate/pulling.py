@@ -37,7 +37,7 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 from scipy.interpolate import CubicSpline
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq, minimize_scalar, newton
 
 from . import model, progress
 from .continuation import CurveAnalysis, StepSize, march
@@ -264,23 +264,36 @@ class Zero:
         return grand_potential_pN_nm(self.state)
 
 
-def refine_zero(family: PullFamily, lo: Solution, hi: Solution, rtol: float = 1e-9
+class _LeftBracket(Exception):
+    """A secant step of :func:`refine_zero` left the bracket."""
+
+
+def refine_zero(family: PullFamily, lo: Solution, hi: Solution, rtol: float = 1e-8
                 ) -> Solution:
-    """The zero of f(l) between two states of opposite force, by Brent's method in l (each
-    evaluation a force-controlled solve warm-started from the nearest state so far; the two
-    ends are not solved again)."""
-    ends = [lo, hi]
-    cache: dict[float, Solution] = {lo.length_nm: lo, hi.length_nm: hi}  # Brent starts there
+    """The state at the zero of f(l) between two states of opposite force, to ``rtol`` x l in
+    the tip height: secant steps from the two (:func:`scipy.optimize.newton`; f is nearly
+    linear across a bracket), Brent's method in the bracket where a step leaves it. Each
+    evaluation is a force-controlled solve warm-started from the nearest state so far; the
+    two ends are not solved again."""
+    if lo.pole_force_tilde * hi.pole_force_tilde > 0:
+        raise ValueError("refine_zero needs a bracket with a sign change of f")
+    a, b = sorted((lo.length_nm, hi.length_nm))
+    cache: dict[float, Solution] = {lo.length_nm: lo, hi.length_nm: hi}
 
     def f(height: float) -> float:
+        if not a <= height <= b:
+            raise _LeftBracket
         if height not in cache:
             cache[height] = family.near(height, list(cache.values()))
         return cache[height].pole_force_tilde
 
-    if lo.pole_force_tilde * hi.pole_force_tilde > 0:
-        raise ValueError("refine_zero needs a bracket with a sign change of f")
-    root = brentq(f, lo.length_nm, hi.length_nm, xtol=1e-12, rtol=max(rtol, 4.5e-16))
-    return cache[root] if root in cache else family.near(root, ends)
+    tol = rtol * max(abs(a), abs(b), 1.0)
+    try:  # the secant's last step is below tol: the state before it is within tol too
+        root = newton(f, lo.length_nm, x1=hi.length_nm, tol=tol, maxiter=30)
+    except (_LeftBracket, RuntimeError):
+        root = brentq(f, a, b, xtol=1e-12, rtol=max(rtol, 4.5e-16))
+    nearest = min(cache, key=lambda h: abs(h - root))
+    return cache[nearest] if abs(nearest - root) <= tol else family.near(root, [*cache.values()])
 
 
 def _slope(family: PullFamily, z: Solution, dl_nm: float = 0.05) -> float:

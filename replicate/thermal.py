@@ -244,7 +244,7 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
                     kappa_min: float, kbt: float, grow_nm: float = 15.0,
                     min_length_nm: float = 1.0) -> tuple[PathLandscape, list[PathTrace]]:
     """Trace the path at each of ``lambda0s`` (pN/nm, the rigidity of ``curve``) over
-    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense within the
+    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense within half the
     fold heights' distance of them; the lowest lambda0 marched, each next solved warm from
     the last one's states, :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
     at every traced lambda0 the density at both ends of the l grid is below
@@ -258,7 +258,7 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
     """
     require_landscape_model(curve.problem.base.model)
     f1, f2 = (f.height for f in curve.folds[:2]) if len(curve.folds) >= 2 else (None, None)
-    core = None if f1 is None else (f1 - (f2 - f1), f2 + (f2 - f1))
+    core = None if f1 is None else (f1 - 0.5 * (f2 - f1), f2 + 0.5 * (f2 - f1))
     traces: list[PathTrace] = []
     with progress.stage("force traces", total=len(lambda0s), unit="lambda0") as line:
         for lam in sorted(lambda0s):  # each solved along the last one's tip heights

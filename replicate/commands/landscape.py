@@ -57,7 +57,8 @@ QUICK_BARRIER_FRACTIONS = (0.05, 0.3, 0.5, 0.7, 0.95)
 #: bare-membrane force-extension: (lambda0 pN/nm, l at which the plateau is read, nm)
 BARE = ((0.01, 1000.0), (0.1, 500.0))
 BARE_KAPPA = 42.0
-#: largest continuation steps (nm) of panels a/b and of panel d (full, --quick)
+#: largest continuation steps (nm) of panels a/b and of panel d over the overshoot (full,
+#: --quick; the latter also on the plateau and for the model not drawn)
 PROFILE_STEP, BARE_STEP, QUICK_BARE_STEP = 2.5, 5.0, 20.0
 
 ZERO_COLUMNS = ["series", "lambda0_pN_per_nm", "window_fraction", "kind", "length_nm",
@@ -185,16 +186,20 @@ def _profile(params: Params, an: CurveAnalysis, l_lo: float, l_hi: float,
     return land
 
 
-def bare_rows(model: str, settings: SolverSettings, max_step_nm: float
-              ) -> tuple[list[dict], list[dict]]:
-    """Bare membrane (D0 = 0) force-extension at kappa 42 and the plateau readings."""
+def bare_rows(model: str, settings: SolverSettings, max_step_nm: float,
+              plateau_step_nm: float) -> tuple[list[dict], list[dict]]:
+    """Bare membrane (D0 = 0) force-extension at kappa 42 and the plateau readings: steps of
+    at most ``max_step_nm`` (nm) over the overshoot, up to half the reading's tip height, and
+    of ``plateau_step_nm`` on the plateau beyond."""
     rows, checks = [], []
     for lam, l_read in BARE:
         t0 = time.perf_counter()
         p = Params(kappa=BARE_KAPPA, lambda0=lam, d0=0.0, coat_area=COAT, model=model)
         family = PullFamily(p, settings)
-        pts = trace_pulled(family, membrane.equilibrium(p, settings=settings), l_read,
+        pts = trace_pulled(family, membrane.equilibrium(p, settings=settings), 0.5 * l_read,
                            step_nm=2.0, max_step_nm=max_step_nm)
+        pts += trace_pulled(family, pts[-1], l_read, step_nm=plateau_step_nm,
+                            max_step_nm=plateau_step_nm)[1:]
         f0 = derenyi_force_pN(BARE_KAPPA, lam)
         for s in pts:
             lam_s = edge_tension_pN_per_nm(s)
@@ -254,7 +259,8 @@ def compute(cfg: RunConfig) -> FigureData:
     for m in (model, "published" if model == "variational" else "variational"):
         # the other model's curve is not drawn, only its plateau and overshoot are read: the
         # coarse steps (the end state and the refined peak do not depend on the path's steps)
-        rows, c = bare_rows(m, settings, step if m == model else QUICK_BARE_STEP)
+        rows, c = (bare_rows(m, settings, step, QUICK_BARE_STEP) if m == model
+                   else bare_rows(m, settings, QUICK_BARE_STEP, QUICK_BARE_STEP))
         checks += c
         bare += rows if m == model else []
     meta = {
