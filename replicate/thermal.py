@@ -147,6 +147,16 @@ def path_heights_nm(span_nm: tuple[float, float], step_nm: float,
     return np.concatenate([parts[0], *(q[1:] for q in parts[1:])])
 
 
+def core_nm(curve: CurveAnalysis) -> tuple[float, float] | None:
+    """The tip heights (nm) where the wells and the saddle of the traced lambda0 range lie: the
+    curve's first two fold heights widened by half their distance on each side (``None``
+    without two folds)."""
+    if len(curve.folds) < 2:
+        return None
+    f1, f2 = curve.folds[0].height, curve.folds[1].height
+    return f1 - 0.5 * (f2 - f1), f2 + 0.5 * (f2 - f1)
+
+
 def march_heights(family: PullFamily, heights: np.ndarray, start: Solution) -> list[Solution]:
     """Force-controlled states at ``heights`` (nm, increasing), marched from ``start`` (any
     nearby state; first re-solved at the nearest of them) down and up with the secant
@@ -244,8 +254,8 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
                     kappa_min: float, kbt: float, grow_nm: float = 15.0,
                     min_length_nm: float = 1.0) -> tuple[PathLandscape, list[PathTrace]]:
     """Trace the path at each of ``lambda0s`` (pN/nm, the rigidity of ``curve``) over
-    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense within half the
-    fold heights' distance of them; the lowest lambda0 marched, each next solved warm from
+    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense in
+    :func:`core_nm`; the lowest lambda0 marched, each next solved warm from
     the last one's states, :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
     at every traced lambda0 the density at both ends of the l grid is below
     :data:`TAIL_RATIO` of its peak at the smallest rigidity ``kappa_min`` (pN nm; the broadest
@@ -257,8 +267,7 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
         ValueError: when the span would have to reach below ``min_length_nm``.
     """
     require_landscape_model(curve.problem.base.model)
-    f1, f2 = (f.height for f in curve.folds[:2]) if len(curve.folds) >= 2 else (None, None)
-    core = None if f1 is None else (f1 - 0.5 * (f2 - f1), f2 + 0.5 * (f2 - f1))
+    core = core_nm(curve)
     traces: list[PathTrace] = []
     with progress.stage("force traces", total=len(lambda0s), unit="lambda0") as line:
         for lam in sorted(lambda0s):  # each solved along the last one's tip heights

@@ -20,6 +20,7 @@ from replicate.thermal import (
     PathLandscape,
     ThermalPath,
     boltzmann,
+    core_nm,
     gaussian_sigma_nm,
     kappa_for_barrier_pN_nm,
     kbt_pN_nm,
@@ -141,7 +142,8 @@ def test_lambda0_interpolation_matches_a_direct_trace(curve, traced):
     lambda0 gives the distribution of a direct trace."""
     land, _ = traced
     lam = _lambda0(curve, 0.25)
-    direct = PathLandscape.from_traces([trace_path(curve, lam, SPAN, SETTINGS, STEP)], GRID)
+    direct = PathLandscape.from_traces(
+        [trace_path(curve, lam, SPAN, SETTINGS, STEP, core_nm(curve))], GRID)
     for kappa in (168.0, 42.0):
         a = ThermalPath(land, kappa, KBT, _between(curve)).at(lam * kappa / 168)
         b = ThermalPath(direct, kappa, KBT, _between(curve)).at(lam * kappa / 168)
@@ -201,12 +203,14 @@ def test_halving_the_l_grid_changes_nothing(curve, traced):
 
 
 def test_halving_the_trace_step_changes_little(curve):
-    """At the Maxwell point (the broadest, bimodal distribution) steps of at most 4 nm instead
-    of 8 nm move <l> and sigma_l by < 5e-3 nm, the tube side by < 1e-3, barriers by < 1e-3 kBT."""
+    """At the Maxwell point (the broadest, bimodal distribution) tip heights twice as dense (4
+    nm apart, 2 nm in the core, instead of 8 and 4 nm) move <l> and sigma_l by < 5e-3 nm, the
+    tube side by < 1e-3, barriers by < 1e-3 kBT."""
     lam = curve.maxwell
     out = []
     for step in (STEP, STEP / 2):
-        land = PathLandscape.from_traces([trace_path(curve, lam, SPAN, SETTINGS, step)], GRID)
+        land = PathLandscape.from_traces(
+            [trace_path(curve, lam, SPAN, SETTINGS, step, core_nm(curve))], GRID)
         out.append([ThermalPath(land, k, KBT, _between(curve)).at(lam * k / 168)
                     for k in (168.0, 42.0)])
     for a, b in zip(*out, strict=True):
