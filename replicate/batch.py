@@ -58,9 +58,10 @@ class Job:
 #: share a process (:func:`replicate.membrane.traced`): Fig 6 and models, the grid and Fig 6
 #: variational. A figure not named here runs as a job of its own after these.
 PLAN: tuple[Job, ...] = (
-    Job(("landscape",)), Job(("fig8",)), Job(studies=("fold_curves", "fig7_variational")),
+    Job(("landscape", "thermal")), Job(("fig8",)),
+    Job(studies=("fold_curves", "fig7_variational")),
     Job(("fig7",)), Job(studies=("variational_grid", "fig6_variational")), Job(("fig6", "models")),
-    Job(("fig5",)), Job(("thermal",)), Job(("figS1",)), Job(studies=("figS1_variational",)),
+    Job(("fig5",)), Job(("figS1",)), Job(studies=("figS1_variational",)),
     Job(("fig4",)), Job(("fig3",)), Job(studies=("domain", "cusp_published")), Job(("fig2",)),
 )
 

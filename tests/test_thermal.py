@@ -204,8 +204,8 @@ def test_halving_the_l_grid_changes_nothing(curve, traced):
 
 def test_halving_the_trace_step_changes_little(curve):
     """At the Maxwell point (the broadest, bimodal distribution) tip heights twice as dense (4
-    nm apart, 2 nm in the core, instead of 8 and 4 nm) move <l> and sigma_l by < 5e-3 nm, the
-    tube side by < 1e-3, barriers by < 1e-3 kBT."""
+    nm apart, 2 nm in the core, instead of 8 and 4 nm) move <l> and sigma_l by < 1e-3 nm, the
+    tube side by < 2e-4, barriers by < 2e-4 kBT (measured <= 2.8e-4 nm, 3.4e-5, 4e-5 kBT)."""
     lam = curve.maxwell
     out = []
     for step in (STEP, STEP / 2):
@@ -214,10 +214,10 @@ def test_halving_the_trace_step_changes_little(curve):
         out.append([ThermalPath(land, k, KBT, _between(curve)).at(lam * k / 168)
                     for k in (168.0, 42.0)])
     for a, b in zip(*out, strict=True):
-        assert abs(a.mean_nm - b.mean_nm) < 5e-3 and abs(a.std_nm - b.std_nm) < 5e-3
-        assert abs(a.tube_probability - b.tube_probability) < 1e-3
-        assert abs(a.dome.depth_kBT - b.dome.depth_kBT) < 1e-3
-        assert abs(a.tube.depth_kBT - b.tube.depth_kBT) < 1e-3
+        assert abs(a.mean_nm - b.mean_nm) < 1e-3 and abs(a.std_nm - b.std_nm) < 1e-3
+        assert abs(a.tube_probability - b.tube_probability) < 2e-4
+        assert abs(a.dome.depth_kBT - b.dome.depth_kBT) < 2e-4
+        assert abs(a.tube.depth_kBT - b.tube.depth_kBT) < 2e-4
 
 
 def test_tails_are_below_the_limit_at_every_traced_lambda0(traced):

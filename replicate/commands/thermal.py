@@ -373,8 +373,10 @@ SPEC = FigureSpec(
             "at which they reach 10 and 20 kBT (kappa 168 and 42).",
     compute=compute,
     plot=plot,
-    accuracy="Halving the trace step (8 -> 4 nm) changes <l> by 2e-3 nm, sigma_l by 6e-4 nm, "
-             "the tube-side probability by 4e-4 and barriers by 3e-4 kBT (Maxwell point); "
+    accuracy="Halving the spacing of the traced tip heights (8 -> 4 nm, 4 -> 2 nm in the "
+             "core) changes <l> by 3e-4 nm, sigma_l by 3e-4 nm, the tube-side probability by "
+             "4e-5 and barriers by 4e-5 kBT (Maxwell point; across the table <l> by <= 4e-4 "
+             "nm, barriers by <= 1e-4 kBT); "
              "halving the l grid changes the probability by <= 6e-6; the lambda0 "
              "interpolation agrees with direct traces to <= 2.4e-4 in the probability and "
              "6e-4 kBT in the barriers; barriers agree with the landscape's refined ones to "
