@@ -135,13 +135,19 @@ class PathTrace:
                 CubicSpline(heights, excess)(grid_nm))
 
 
+#: How many times denser the traced tip heights are in the core (:func:`core_nm`) than outside.
+CORE_DENSITY = 4.0
+#: The core: the fold heights widened by this fraction of their distance on each side.
+CORE_WIDENING = 1.0
+
+
 def path_heights_nm(span_nm: tuple[float, float], step_nm: float,
                     core_nm: tuple[float, float] | None = None) -> np.ndarray:
     """Tip heights (nm) over exactly ``span_nm``, evenly spaced at most ``step_nm`` apart, and
-    at most half that inside ``core_nm`` (where the wells and the saddle are)."""
+    :data:`CORE_DENSITY` times denser inside ``core_nm`` (where the wells and the saddle are)."""
     lo, hi = span_nm
     cuts = [lo, *(min(max(c, lo), hi) for c in core_nm or ()), hi]
-    steps = [step_nm, 0.5 * step_nm, step_nm] if core_nm else [step_nm]
+    steps = [step_nm, step_nm / CORE_DENSITY, step_nm] if core_nm else [step_nm]
     parts = [np.linspace(a, b, max(1, math.ceil((b - a) / h - 1e-9)) + 1)
              for a, b, h in zip(cuts[:-1], cuts[1:], steps, strict=True) if b > a]
     return np.concatenate([parts[0], *(q[1:] for q in parts[1:])])
@@ -149,12 +155,12 @@ def path_heights_nm(span_nm: tuple[float, float], step_nm: float,
 
 def core_nm(curve: CurveAnalysis) -> tuple[float, float] | None:
     """The tip heights (nm) where the wells and the saddle of the traced lambda0 range lie: the
-    curve's first two fold heights widened by half their distance on each side (``None``
-    without two folds)."""
+    curve's first two fold heights widened by :data:`CORE_WIDENING` x their distance on each
+    side (``None`` without two folds)."""
     if len(curve.folds) < 2:
         return None
     f1, f2 = curve.folds[0].height, curve.folds[1].height
-    return f1 - 0.5 * (f2 - f1), f2 + 0.5 * (f2 - f1)
+    return f1 - CORE_WIDENING * (f2 - f1), f2 + CORE_WIDENING * (f2 - f1)
 
 
 def march_heights(family: PullFamily, heights: np.ndarray, start: Solution) -> list[Solution]:
@@ -180,26 +186,15 @@ def march_heights(family: PullFamily, heights: np.ndarray, start: Solution) -> l
 
 def trace_path(curve: CurveAnalysis, lambda0: float, span_nm: tuple[float, float],
                settings: SolverSettings, max_step_nm: float,
-               core_nm: tuple[float, float] | None = None, along: PathTrace | None = None
-               ) -> PathTrace:
+               core_nm: tuple[float, float] | None = None) -> PathTrace:
     """The force-controlled path at ``lambda0`` (pN/nm; the other parameters those of the traced
     lambda0 ``curve``) at the tip heights :func:`path_heights_nm` (``span_nm``, ``max_step_nm``,
-    ``core_nm``; nm): marched from the curve's state nearest in lambda0 or, given ``along``
-    (a path at a nearby lambda0 at the same heights), each solved warm from its state at that
-    height (at fixed l the state moves little with lambda0, and its mesh already fits),
-    marched where one of those fails."""
+    ``core_nm``; nm), marched from the curve's state nearest in lambda0."""
     t0 = time.perf_counter()
     family = PullFamily(curve.problem.base.with_(lambda0=lambda0), settings)
-    heights = path_heights_nm(span_nm, max_step_nm, core_nm)
-    if along is not None and np.array_equal(heights, [s.length_nm for s in along.states]):
-        try:
-            states = [family.solve_at_height(s.length_nm, warm_start(s)) for s in along.states]
-            return PathTrace(family, tuple(states), time.perf_counter() - t0)
-        except SolveError:
-            pass
     start = min(curve.branch.points, key=lambda pt: abs(pt.value - lambda0)).state
-    return PathTrace(family, tuple(march_heights(family, heights, start)),
-                     time.perf_counter() - t0)
+    states = march_heights(family, path_heights_nm(span_nm, max_step_nm, core_nm), start)
+    return PathTrace(family, tuple(states), time.perf_counter() - t0)
 
 
 @dataclass(frozen=True)
@@ -254,9 +249,8 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
                     kappa_min: float, kbt: float, grow_nm: float = 15.0,
                     min_length_nm: float = 1.0) -> tuple[PathLandscape, list[PathTrace]]:
     """Trace the path at each of ``lambda0s`` (pN/nm, the rigidity of ``curve``) over
-    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, twice as dense in
-    :func:`core_nm`; the lowest lambda0 marched, each next solved warm from
-    the last one's states, :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
+    ``span_nm`` (nm; at the tip heights of :func:`path_heights_nm`, denser in :func:`core_nm`,
+    :func:`trace_path`) and widen the span (steps of ``grow_nm``) until
     at every traced lambda0 the density at both ends of the l grid is below
     :data:`TAIL_RATIO` of its peak at the smallest rigidity ``kappa_min`` (pN nm; the broadest
     distribution) and thermal energy ``kbt`` (pN nm). Returns the landscape on an l grid of
@@ -268,12 +262,11 @@ def trace_landscape(curve: CurveAnalysis, lambda0s: Sequence[float], span_nm: tu
     """
     require_landscape_model(curve.problem.base.model)
     core = core_nm(curve)
-    traces: list[PathTrace] = []
+    traces = []
     with progress.stage("force traces", total=len(lambda0s), unit="lambda0") as line:
-        for lam in sorted(lambda0s):  # each solved along the last one's tip heights
+        for lam in lambda0s:
             line.show(f"lambda0 = {lam:.5g} pN/nm")
-            traces.append(trace_path(curve, lam, span_nm, settings, max_step_nm, core,
-                                     traces[-1] if traces else None))
+            traces.append(trace_path(curve, lam, span_nm, settings, max_step_nm, core))
             line.advance()
     lo, hi = span_nm
     while True:

@@ -31,7 +31,7 @@ from replicate.thermal import (
 SETTINGS = SolverSettings()
 KBT = kbt_pN_nm(310.0)
 SPAN = (25.0, 270.0)
-STEP, GRID = 8.0, 0.2
+STEP, GRID = 16.0, 0.2  # the command's (tip heights 16 nm apart, 4 nm in the core)
 #: traced window fractions of the fixture (the Maxwell point is added)
 FRACTIONS = (-1.0, 0.0, 0.5, 1.0, 2.0)
 
@@ -203,9 +203,9 @@ def test_halving_the_l_grid_changes_nothing(curve, traced):
 
 
 def test_halving_the_trace_step_changes_little(curve):
-    """At the Maxwell point (the broadest, bimodal distribution) tip heights twice as dense (4
-    nm apart, 2 nm in the core, instead of 8 and 4 nm) move <l> and sigma_l by < 1e-3 nm, the
-    tube side by < 2e-4, barriers by < 2e-4 kBT (measured <= 2.8e-4 nm, 3.4e-5, 4e-5 kBT)."""
+    """At the Maxwell point (the broadest, bimodal distribution) tip heights twice as dense (8
+    nm apart, 2 nm in the core, instead of 16 and 4 nm) move <l> and sigma_l by < 1e-3 nm, the
+    tube side by < 2e-4, barriers by < 2e-4 kBT (measured <= 3.2e-4 nm, 2.2e-5, 1.8e-5 kBT)."""
     lam = curve.maxwell
     out = []
     for step in (STEP, STEP / 2):

@@ -50,9 +50,10 @@ QUICK_TRACE_FRACTIONS = (-1.0, 0.0, 0.5, 1.0, 2.0)
 N_FRACTIONS, QUICK_N_FRACTIONS = 151, 61
 #: l span first traced (nm); widened until the tails are below TAIL_RATIO of the peak
 SPAN_NM = (25.0, 270.0)
-#: largest continuation step of the traces (nm) and the spacing of the l grid (nm)
-TRACE_STEP_NM, GRID_STEP_NM = 8.0, 0.2
-QUICK_TRACE_STEP_NM = 12.0
+#: spacing of the traced tip heights outside the core (nm; in it 4x denser,
+#: replicate.thermal.CORE_DENSITY) and of the l grid (nm)
+TRACE_STEP_NM, GRID_STEP_NM = 16.0, 0.2
+QUICK_TRACE_STEP_NM = 24.0
 #: barriers (kBT) whose kappa the verdict gives
 TARGETS_KBT = (10.0, 20.0)
 #: the p(l) of panel d: at the Maxwell point and the folds (window fractions), every n-th
@@ -373,10 +374,11 @@ SPEC = FigureSpec(
             "at which they reach 10 and 20 kBT (kappa 168 and 42).",
     compute=compute,
     plot=plot,
-    accuracy="Halving the spacing of the traced tip heights (8 -> 4 nm, 4 -> 2 nm in the "
-             "core) changes <l> by 3e-4 nm, sigma_l by 3e-4 nm, the tube-side probability by "
-             "4e-5 and barriers by 4e-5 kBT (Maxwell point; across the table <l> by <= 4e-4 "
-             "nm, barriers by <= 1e-4 kBT); "
+    accuracy="Halving the spacing of the traced tip heights (16 -> 8 nm, 4 -> 2 nm in the "
+             "core) changes <l> by 2e-4 nm, sigma_l by 3e-4 nm, the tube-side probability by "
+             "2e-5 and barriers by 2e-5 kBT (Maxwell point); against tip heights 4 nm apart (2 "
+             "nm in the core) <l> is within 1.2e-3 nm, sigma_l 4e-4 nm, the probability 1.2e-4 "
+             "and barriers 2.2e-4 kBT across the table; "
              "halving the l grid changes the probability by <= 6e-6; the lambda0 "
              "interpolation agrees with direct traces to <= 2.4e-4 in the probability and "
              "6e-4 kBT in the barriers; barriers agree with the landscape's refined ones to "
