@@ -24,9 +24,11 @@ import time
 import numpy as np
 import pandas as pd
 from matplotlib.ticker import MaxNLocator
+from scipy.interpolate import CubicHermiteSpline
 
 from .. import drawing, membrane, progress
 from ..continuation import CurveAnalysis
+from ..continuation.analysis import dense
 from ..model import Params
 from ..pipeline import FigureData, FigureSpec, RunConfig
 from ..pulling import (
@@ -59,7 +61,7 @@ BARE = ((0.01, 1000.0), (0.1, 500.0))
 BARE_KAPPA = 42.0
 #: largest continuation steps (nm) of panels a/b and of panel d over the overshoot (full,
 #: --quick; the latter also on the plateau and for the model not drawn)
-PROFILE_STEP, BARE_STEP, QUICK_BARE_STEP = 2.5, 5.0, 20.0
+PROFILE_STEP, BARE_STEP, QUICK_BARE_STEP = 4.0, 10.0, 20.0
 
 ZERO_COLUMNS = ["series", "lambda0_pN_per_nm", "window_fraction", "kind", "length_nm",
                 "force_pN", "slope_pN_per_nm", "landscape_kBT"]
@@ -306,8 +308,12 @@ def _profile_panels(ax_f, ax_g, t: pd.DataFrame, zeros: pd.DataFrame, kappa: flo
     for k, (series, g) in enumerate(t.groupby("series", sort=False)):
         c = f"C{k}"
         lam = g["lambda0_pN_per_nm"].iloc[0]
-        ax_f.plot(g["length_nm"], g["force_pN"], color=c)
-        ax_g.plot(g["length_nm"], g["landscape_kBT"], color=c,
+        g = g.sort_values("length_nm")
+        length, force = g["length_nm"].to_numpy(), g["force_pN"].to_numpy()
+        ax_f.plot(*dense(length, force), color=c)
+        fine = np.linspace(length[0], length[-1], 400)  # G0' = f: a Hermite cubic through both
+        ax_g.plot(fine, CubicHermiteSpline(length, g["landscape_kBT"].to_numpy(),
+                                           force / KBT_PN_NM)(fine), color=c,
                   label=rf"$\lambda_0$ = {lam:.4f} pN/nm")
         z = zeros[zeros["series"] == series]
         for kind, zz in z.groupby(z.apply(lambda r: zero_kind(r["kind"], r["window_fraction"]),
@@ -364,7 +370,10 @@ def _bare_panel(ax, bare: pd.DataFrame, checks: list[dict], model: str) -> None:
         c = read.get(lam)
         note = "" if c is None else f" (plateau {1 + c['relative_to_lambda0']:.4f} " \
             r"$f_0(\lambda_0)$)"
-        ax.plot(g["length_nm"], g["force_pN"] / g["derenyi_tube_tension_pN"], color=f"C{k}",
+        g = g.sort_values("length_nm")
+        ax.plot(*dense(g["length_nm"].to_numpy(),
+                       (g["force_pN"] / g["derenyi_tube_tension_pN"]).to_numpy(), 800),
+                color=f"C{k}",
                 label=drawing.value("lambda0", lam) + note)
     ax.axhline(1.0, color="0.4", lw=0.8, ls=":")
     ax.legend(loc="lower right")
