@@ -52,11 +52,13 @@ class Job:
 
 
 #: The jobs of ``replicate all``, longest first (seconds on an idle 2-core machine, main as of
-#: issue 26: landscape 48, fig8 31 on two workers, fold curves and Fig 7 variational 25, fig7
-#: 22, grid 17, fig5 14, thermal 11, fig6 8, fig6 variational 8, models 7, figS1 6, figS1
-#: variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). Jobs that trace the same curves
-#: share a process (:func:`replicate.membrane.traced`): Fig 6 and models, the grid and Fig 6
-#: variational. A figure not named here runs as a job of its own after these.
+#: issue 26: landscape and thermal about 30 (landscape 0.63x and thermal 0.87x the CPU of the
+#: 48 and 11 before, paired runs under load), fig8 31 on two workers, fold curves and Fig 7
+#: variational 25, fig7 22, grid 17, fig5 14, fig6 8, fig6 variational 8, models 7, figS1 6,
+#: figS1 variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). Jobs that trace the same
+#: curves share a process (:func:`replicate.membrane.traced`): landscape and thermal, Fig 6 and
+#: models, the grid and Fig 6 variational. A figure not named here runs as a job of its own
+#: after these.
 PLAN: tuple[Job, ...] = (
     Job(("landscape", "thermal")), Job(("fig8",)),
     Job(studies=("fold_curves", "fig7_variational")),
