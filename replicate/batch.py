@@ -52,7 +52,7 @@ class Job:
 
 
 #: The jobs of ``replicate all``, longest first (seconds on an idle 2-core machine, main as of
-#: issue 26: landscape and thermal about 30 (landscape 0.63x and thermal 0.87x the CPU of the
+#: issue 26: landscape and thermal about 39 (landscape 0.63x and thermal 0.87x the CPU of the
 #: 48 and 11 before, paired runs under load), fig8 31 on two workers, fold curves and Fig 7
 #: variational 25, fig7 22, grid 17, fig5 14, fig6 8, fig6 variational 8, models 7, figS1 6,
 #: figS1 variational 6, fig4 5, fig3 4, domain 3, cusp 2, fig2 1). Jobs that trace the same
