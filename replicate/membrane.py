@@ -146,6 +146,11 @@ class Family:
     def value(self, state: Solution) -> float:
         return self.parameter.value(state.params)
 
+    def effort(self, last: Solution, state: Solution) -> float:
+        """The nodes of ``state`` over those of ``last``, the state its step started from (the
+        predictor's thinned mesh re-refined to as many nodes is no effort)."""
+        return state.n_nodes / last.n_nodes
+
     def height(self, state: Solution) -> float:
         return state.length_nm
 

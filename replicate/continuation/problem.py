@@ -48,6 +48,12 @@ class Problem(Protocol[State]):
         two points of a curve (``previous`` is None at the first step)."""
         ...
 
+    def effort(self, last: State, state: State) -> float:
+        """Optional: the work of the step from ``last`` to ``state`` (1: none beyond what
+        ``last`` needed); a laboured step stops the next one growing
+        (:data:`replicate.continuation.stepping.EASY`). Without it every step counts as easy."""
+        ...
+
     def value(self, state: State) -> float:
         """The parameter value of a state."""
         ...

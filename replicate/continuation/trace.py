@@ -18,6 +18,16 @@ import numpy as np
 from .problem import Problem, State
 from .stepping import StepSize
 
+#: The natural step that starts a trace, as a fraction of the parameter value at the dome end
+#: (at most a tenth of the range).
+FIRST_STEP = 0.01
+
+
+#: A trace's step grows to at most this fraction of the last one that failed (the bound grows
+#: with each success, :class:`StepSize`): where the predictor's reach is short, growing past it
+#: again fails every third step (D0 traces of Fig 7 at tube lengths 80-130 nm).
+RECALL = 0.8
+
 
 @dataclass(frozen=True)
 class Point(Generic[State]):
@@ -76,23 +86,27 @@ class Marched(Generic[State]):
 
 def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point], bool] | None,
           max_points: int, on_point: Callable[[Point], None] | None = None,
-          until: float | None = None) -> Marched:
+          until: float | None = None, before: State | None = None) -> Marched:
     """Points from ``start`` in steps of height until ``done(point)``: each step prescribes
     height + step.size (upwards for a positive step, downwards for a negative one), starts from
     :meth:`Problem.predict`, and adapts the step (``step``: shrink after a failure, grow after a
-    success, give up below its minimum).
+    success unless the solve laboured, :meth:`Problem.effort`, give up below its minimum).
+    ``before``: a state behind ``start`` on the curve, the first point, so that the first step
+    has a secant predictor too.
 
     With ``until`` (a height ahead of ``start`` in the step's direction) a step that would pass
     it is shortened to end exactly there, and the march stops (reached) at the point of height
     ``until``; ``done`` may then be None.
     """
-    points = [point(problem, start)]
+    points = [point(problem, start)] if before is None else [point(problem, before),
+                                                              point(problem, start)]
     n_solves = 0
+    effort = getattr(problem, "effort", None) or (lambda last, state: 1.0)
     if until is not None:
-        ahead = (until - points[0].height) * step.size
+        ahead = (until - points[-1].height) * step.size
         if ahead < 0:
             raise ValueError(f"until = {until:g} lies behind the start (height "
-                             f"{points[0].height:g}) for a step of {step.size:g}")
+                             f"{points[-1].height:g}) for a step of {step.size:g}")
         if ahead == 0:
             return Marched(points, 0, f"reached height {until:g}", True)
     while True:
@@ -121,7 +135,7 @@ def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point]
             return Marched(points, n_solves, f"reached height {until:g}", True)
         if done is not None and done(nxt):
             return Marched(points, n_solves, "reached the end of the range", True)
-        step.succeeded()
+        step.succeeded(effort(last.state, state))
 
 
 def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: float = 6.0,
@@ -130,9 +144,14 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
     """The curve of ``problem`` over the parameter range [lo, hi] through its folds.
 
     Starts with a natural solve at the end of the range where the height is smallest
-    (``problem.dome_side``), then raises the height in adaptive steps (``step`` to at most
-    ``max_step``, x1.3 after a success, /2 after a failure, giving up below ``min_step``; height
-    units) with the problem's predictor, until the parameter leaves [lo, hi] on the other side.
+    (``problem.dome_side``) and a natural step of :data:`FIRST_STEP` of that value into the
+    range (the first height step then has a secant predictor and is as long as the height this
+    step gained: from one state alone the predictor is that state, within reach only of height
+    steps ~100x shorter), then raises the height in adaptive steps (to at most ``max_step``,
+    x1.3 after an easy success, /2 after a failure, giving up below ``min_step``; height units)
+    with the problem's predictor, until the parameter leaves [lo, hi] on the other side. Where
+    the natural step fails or does not gain height the march starts from the first state with
+    a height step ``step``.
     """
     t0 = time.perf_counter()
     dome_end = hi if problem.dome_side > 0 else lo
@@ -141,6 +160,16 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
         return p.value < lo if problem.dome_side > 0 else p.value > hi
 
     first = problem.solve(dome_end)
-    run = march(problem, first, StepSize(step, min_step, max_step), beyond, max_points, on_point)
-    return Branch(problem, lo, hi, tuple(run.points), run.n_solves + 1, time.perf_counter() - t0,
-                  run.reason, run.reached)
+    before, n_solves = None, 2
+    inward = dome_end - problem.dome_side * min(FIRST_STEP * abs(dome_end), (hi - lo) / 10)
+    try:
+        second = problem.step(first, inward)
+        gained = problem.height(second) - problem.height(first)
+        if 0 < gained <= max_step:
+            before, first, step = first, second, gained
+    except problem.errors:
+        pass
+    run = march(problem, first, StepSize(step, min_step, max_step, recall=RECALL), beyond,
+                max_points, on_point, before=before)
+    return Branch(problem, lo, hi, tuple(run.points), run.n_solves + n_solves,
+                  time.perf_counter() - t0, run.reason, run.reached)
