@@ -123,19 +123,28 @@ class Family:
 
     def predict(self, previous: Solution | None, last: Solution, height: float
                 ) -> Solution | Guess:
-        """Secant predictor in (height, state, parameter) on the thinned mesh of ``last``
-        (:func:`warm_start`); ``last`` itself at the first step."""
-        if previous is None:
+        """Secant predictor (:meth:`predict_from` the two states); ``last`` itself at the first
+        step."""
+        return self.predict_from(([] if previous is None else [previous]) + [last], height)
+
+    def predict_from(self, states: Sequence[Solution], height: float) -> Solution | Guess:
+        """The state and parameter at ``height`` extrapolated from the last (up to three, last
+        one last) states of a curve, a polynomial in height through them, on the thinned mesh
+        of the last one (:func:`warm_start`); the state itself when there is one."""
+        *older, last = states[-3:]
+        if not older:
             return last
-        w = (height - last.length_nm) / (last.length_nm - previous.length_nm)
         a = warm_start(last).a
+        heights = [s.length_nm for s in (*older, last)]
+        weights = [float(np.prod([(height - hj) / (hi - hj) for j, hj in enumerate(heights)
+                                  if j != i])) for i, hi in enumerate(heights)]
         y1 = last(a)
-        # the previous state at the corresponding nodes (its edge layers where it had them)
-        y = y1 + w * (y1 - previous(moved_nodes(a, last.params, previous.params)))
-        v0, v1 = self.value(previous), self.value(last)
-        value = v1 + w * (v1 - v0)
+        # the older states at the corresponding nodes (their edge layers where they had them)
+        y = weights[-1] * y1 + sum(w * s(moved_nodes(a, last.params, s.params))
+                                   for w, s in zip(weights, older, strict=False))
+        value = sum(w * self.value(s) for w, s in zip(weights, (*older, last), strict=True))
         if not value > 0:
-            value = v1
+            value = self.value(last)
         y[0] = np.maximum(y[0], y1[0])  # keep r > 0
         try:
             params = self.at(value)
@@ -325,8 +334,8 @@ class _HomotopyPath(Family):
         except TimeLimit:
             raise _Deadline from None
 
-    def predict(self, previous: Solution | None, last: Solution, height: float) -> Guess:
-        return last.thinned(THIN_ABOVE)
+    def predict_from(self, states: Sequence[Solution], height: float) -> Guess:
+        return states[-1].thinned(THIN_ABOVE)
 
 
 def _homotopy(params: Params, settings: SolverSettings, spent: float = 0.0) -> Solution:

@@ -54,6 +54,11 @@ class Problem(Protocol[State]):
         (:data:`replicate.continuation.stepping.EASY`). Without it every step counts as easy."""
         ...
 
+    def predict_from(self, states: Sequence[State], height: float) -> Any:
+        """Optional: a starting guess at ``height`` from the last (up to three, last one
+        last) points of a curve; without it the core uses :meth:`predict`."""
+        ...
+
     def value(self, state: State) -> float:
         """The parameter value of a state."""
         ...

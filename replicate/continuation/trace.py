@@ -89,8 +89,10 @@ def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point]
           until: float | None = None, before: State | None = None) -> Marched:
     """Points from ``start`` in steps of height until ``done(point)``: each step prescribes
     height + step.size (upwards for a positive step, downwards for a negative one), starts from
-    :meth:`Problem.predict`, and adapts the step (``step``: shrink after a failure, grow after a
-    success unless the solve laboured, :meth:`Problem.effort`, give up below its minimum).
+    :meth:`Problem.predict_from` the last three points (where the problem has it, else
+    :meth:`Problem.predict` from the last two), and adapts the step (``step``: shrink after a
+    failure, grow after a success unless the solve laboured, :meth:`Problem.effort`, give up
+    below its minimum).
     ``before``: a state behind ``start`` on the curve, the first point, so that the first step
     has a secant predictor too.
 
@@ -102,6 +104,13 @@ def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point]
                                                               point(problem, start)]
     n_solves = 0
     effort = getattr(problem, "effort", None) or (lambda last, state: 1.0)
+    extrapolate = getattr(problem, "predict_from", None)
+
+    def predict(points: list[Point], height: float) -> Any:
+        if extrapolate is not None:
+            return extrapolate([p.state for p in points[-3:]], height)
+        previous = points[-2].state if len(points) >= 2 else None
+        return problem.predict(previous, points[-1].state, height)
     if until is not None:
         ahead = (until - points[-1].height) * step.size
         if ahead < 0:
@@ -117,10 +126,9 @@ def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point]
         clamped = until is not None and (height - until) * step.size >= 0
         if clamped:
             height = until
-        previous = points[-2].state if len(points) >= 2 else None
         try:
             n_solves += 1
-            state = problem.solve_at_height(height, problem.predict(previous, last.state, height))
+            state = problem.solve_at_height(height, predict(points, height))
         except problem.errors as exc:
             if not step.failed():
                 reason = getattr(exc, "reason", str(exc))

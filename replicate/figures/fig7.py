@@ -27,6 +27,7 @@ import numpy as np
 
 from .. import drawing, membrane
 from ..branches import behaviour, unstable_length
+from ..continuation import SweepPoint
 from ..membrane import natural_sweep
 from ..model import Params
 from ..parameters import parameter
@@ -54,25 +55,37 @@ COAT_NOTE = ("coat areas 25,312-62,832 nm^2, the paper's lowest and highest (Fig
 
 
 def d0_series(base: Params, cfg: RunConfig) -> tuple[Series, list[float]]:
-    """Sweep D0 over the whole range, then trace the curve over it (``--quick``: over a window
-    around the sweep's jump)."""
+    """Trace the curve over the whole range, then sweep D0 knowing it (``--quick``: sweep
+    first, then trace over a window around the sweep's jump)."""
     values = d0_values(cfg.quick)
-    # no curve yet: a failed step is solved cold; a step that lands on the unstable branch is
-    # detected once the curve is traced, and the sweep is then redone with it
-    visited = natural_sweep(base.with_(d0=values[0]), "d0", values, cfg.settings)
+    start = base.with_(d0=values[0])
+    if cfg.quick:
+        visited, window = quick_window(start, values, cfg)
+        an = membrane.curve(base, "d0", *window, cfg.settings)
+        if any(v.state is not None and unstable_length(an, v.state.length_nm)
+               for v in visited):  # a long step landed on the middle branch: redo with it
+            visited = natural_sweep(start, "d0", values, cfg.settings, curve=an)
+    else:  # the sweep jumps from the traced points, without marching across the folds
+        window = list(D0_RANGE)
+        an = membrane.curve(base, "d0", *window, cfg.settings)
+        visited = natural_sweep(start, "d0", values, cfg.settings, curve=an)
+    return Series(parameter("kappa").legend(base.kappa), "bc", an, tuple(visited),
+                  range_ends(an, cfg.settings)), window
+
+
+def quick_window(start: Params, values: list[float], cfg: RunConfig
+                 ) -> tuple[list[SweepPoint], list[float]]:
+    """The D0 sweep without a curve (a failed step is solved cold; a landing on the unstable
+    branch is found once the curve is traced) and the window (1/nm) around its jump that
+    ``--quick`` traces."""
+    visited = natural_sweep(start, "d0", values, cfg.settings)
     window = list(D0_RANGE)
     jmp = jump(visited)
-    if cfg.quick and jmp:
+    if jmp:
         centre = (jmp["value_before"], jmp["value_after"])
         window = [max(D0_RANGE[0], min(centre) - QUICK_D0_WINDOW),
                   min(D0_RANGE[1], max(centre) + QUICK_D0_WINDOW)]
-    an = membrane.curve(base, "d0", *window, cfg.settings)
-    if any(v.state is not None and unstable_length(an, v.state.length_nm)
-           for v in visited):  # a long step landed on the middle branch: redo with the curve
-        visited = natural_sweep(base.with_(d0=values[0]), "d0", values, cfg.settings,
-                               curve=an)
-    return Series(parameter("kappa").legend(base.kappa), "bc", an, tuple(visited),
-                         range_ends(an, cfg.settings)), window
+    return visited, window
 
 
 def d0_values(quick: bool) -> list[float]:
