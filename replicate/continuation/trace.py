@@ -22,7 +22,6 @@ from .stepping import StepSize
 #: (at most a tenth of the range).
 FIRST_STEP = 0.01
 
-
 #: A trace's step grows to at most this fraction of the last one that failed (the bound grows
 #: with each success, :class:`StepSize`): where the predictor's reach is short, growing past it
 #: again fails every third step (D0 traces of Fig 7 at tube lengths 80-130 nm).
@@ -111,6 +110,7 @@ def march(problem: Problem, start: State, step: StepSize, done: Callable[[Point]
             return extrapolate([p.state for p in points[-3:]], height)
         previous = points[-2].state if len(points) >= 2 else None
         return problem.predict(previous, points[-1].state, height)
+
     if until is not None:
         ahead = (until - points[-1].height) * step.size
         if ahead < 0:
@@ -153,13 +153,13 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
 
     Starts with a natural solve at the end of the range where the height is smallest
     (``problem.dome_side``) and a natural step of :data:`FIRST_STEP` of that value into the
-    range (the first height step then has a secant predictor and is as long as the height this
-    step gained: from one state alone the predictor is that state, within reach only of height
-    steps ~100x shorter), then raises the height in adaptive steps (to at most ``max_step``,
-    x1.3 after an easy success, /2 after a failure, giving up below ``min_step``; height units)
-    with the problem's predictor, until the parameter leaves [lo, hi] on the other side. Where
-    the natural step fails or does not gain height the march starts from the first state with
-    a height step ``step``.
+    range (so that the first height step has a secant predictor: from one state alone the
+    predictor is that state, within reach of the D0 traces of Fig 7 only for height steps ~60x
+    shorter than ``step``; where the natural step fails or does not gain height the march
+    starts from the first state alone), then raises the height in adaptive steps (``step`` to
+    at most ``max_step``, x1.3 after an easy success, /2 after a failure, giving up below
+    ``min_step``; height units) with the problem's predictor, until the parameter leaves
+    [lo, hi] on the other side.
     """
     t0 = time.perf_counter()
     dome_end = hi if problem.dome_side > 0 else lo
@@ -174,7 +174,7 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
         second = problem.step(first, inward)
         gained = problem.height(second) - problem.height(first)
         if 0 < gained <= max_step:
-            before, first, step = first, second, gained
+            before, first = first, second
     except problem.errors:
         pass
     run = march(problem, first, StepSize(step, min_step, max_step, recall=RECALL), beyond,
