@@ -159,7 +159,9 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
     starts from the first state alone), then raises the height in adaptive steps (``step`` to
     at most ``max_step``, x1.3 after an easy success, /2 after a failure, giving up below
     ``min_step``; height units) with the problem's predictor, until the parameter leaves
-    [lo, hi] on the other side.
+    [lo, hi] on the other side, or after ``max_points`` points of the height march (the
+    natural step's point not counted: a trace capped to find its first folds reaches as far
+    as without it).
     """
     t0 = time.perf_counter()
     dome_end = hi if problem.dome_side > 0 else lo
@@ -178,6 +180,6 @@ def trace(problem: Problem, lo: float, hi: float, step: float = 4.0, max_step: f
     except problem.errors:
         pass
     run = march(problem, first, StepSize(step, min_step, max_step, recall=RECALL), beyond,
-                max_points, on_point, before=before)
+                max_points + (before is not None), on_point, before=before)
     return Branch(problem, lo, hi, tuple(run.points), run.n_solves + n_solves,
                   time.perf_counter() - t0, run.reason, run.reached)
