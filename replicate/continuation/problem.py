@@ -48,6 +48,17 @@ class Problem(Protocol[State]):
         two points of a curve (``previous`` is None at the first step)."""
         ...
 
+    def effort(self, last: State, state: State) -> float:
+        """Optional: the work of the step from ``last`` to ``state`` (1: none beyond what
+        ``last`` needed); a laboured step stops the next one growing
+        (:data:`replicate.continuation.stepping.EASY`). Without it every step counts as easy."""
+        ...
+
+    def predict_from(self, states: Sequence[State], height: float) -> Any:
+        """Optional: a starting guess at ``height`` from the last (up to three, last one
+        last) points of a curve; without it the core uses :meth:`predict`."""
+        ...
+
     def value(self, state: State) -> float:
         """The parameter value of a state."""
         ...
