@@ -63,6 +63,48 @@ def quick_all(tmp_path_factory) -> QuickRun:
     return QuickRun(out, res.output)
 
 
+@dataclass(frozen=True)
+class Replotted:
+    """``replicate all --replot`` on a copy of the quick run: its folder, what it printed, and
+    every figure it drew (by name, as saved to its PNG), with nothing solved."""
+
+    out: Path
+    text: str
+    figures: dict
+
+
+@pytest.fixture(scope="session")
+def replotted(quick_all, tmp_path_factory) -> Replotted:
+    """`replicate all --replot` on a copy of the quick run, once, with the solver replaced by
+    a failure (a replot must not solve): test_all checks the redrawn set, test_figure_style
+    the figures it drew (drawing every figure of the run once more for the style checks alone
+    cost about 10 CPU-s)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from replicate import output, solver
+    from replicate.cli import cli
+
+    def no_solving(*args, **kwargs):
+        raise AssertionError("--replot must not solve")
+
+    out = tmp_path_factory.mktemp("replotted") / "all"
+    shutil.copytree(quick_all.out, out)
+    figures = {}
+    stage = output.OutputSet.figure
+
+    def keep(staged, fig):  # every PNG a replot writes is staged here
+        stage(staged, fig)  # saves and closes it: closing takes its canvas, given back here
+        FigureCanvasAgg(fig)
+        figures[staged.name] = fig
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(solver, "solve_bvp", no_solving)
+        mp.setattr(output.OutputSet, "figure", keep)
+        res = CliRunner().invoke(cli, ["all", "--replot", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    return Replotted(out, res.output, figures)
+
+
 def pytest_configure(config) -> None:
     """The suite's processes use one BLAS thread, as the `replicate` command does."""
     single_threaded_blas()
@@ -79,10 +121,10 @@ def pytest_collection_modifyitems(items) -> None:
 # ---------------------------------------------------------------- a solved set to copy
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def solved(tmp_path_factory) -> Path:
-    """A `replicate solve --tol 1e-3` output set (kappa 42), computed once per module; copy
-    it (:func:`previous`)."""
+    """A `replicate solve --tol 1e-3` output set (kappa 42), computed once per test process;
+    copy it (:func:`previous`), never change it."""
     from cli_helpers import QUICK, run_cli
 
     out = tmp_path_factory.mktemp("solved")

@@ -2,8 +2,8 @@
 cell holds NaN or infinity, and every figure redraws from its CSV + sidecar (--replot)."""
 
 import csv
+import json
 import math
-import shutil
 
 import pytest
 from click.testing import CliRunner
@@ -63,7 +63,16 @@ def _numeric_column(rows, name) -> bool:
     return False
 
 
-@pytest.mark.parametrize("name", [s.name for s in registry()])
+#: Each figure's own `--replot` runs the code every figure's command shares (cli.make_command,
+#: pipeline.replot); fig2's, the cheapest, in the default suite, the others with -m slow.
+SINGLE_REPLOT = [name if name == "fig2" else pytest.param(name, marks=pytest.mark.slow(
+    reason="repeats test_replicate_all_replot_redraws_every_figure_without_solving (each "
+           "figure redrawn by pipeline.replot, byte for byte, nothing solved) through the "
+           "figure's own command: another redraw of every figure"))
+    for name in (s.name for s in registry())]
+
+
+@pytest.mark.parametrize("name", SINGLE_REPLOT)
 def test_replot_redraws_the_same_figure_without_solving(quick_all, name, monkeypatch):
     png = quick_all.out / "figures" / f"{name}.png"
     before = png.read_bytes()
@@ -80,22 +89,17 @@ def test_replot_redraws_the_same_figure_without_solving(quick_all, name, monkeyp
     assert "replotted_utc" not in quick_all.sidecar(name)
 
 
-def test_replicate_all_replot_redraws_every_figure_without_solving(quick_all, tmp_path,
-                                                                   monkeypatch):
-    """`replicate all --replot` on a copy of the quick run: every figure redrawn from its CSV
-    and sidecar, byte for byte the PNG it was computed with, nothing solved, each named in the
-    table of times."""
-    out = tmp_path / "all"
-    shutil.copytree(quick_all.out, out)
-
-    def no_solving(*args, **kwargs):
-        raise AssertionError("--replot must not solve")
-
-    monkeypatch.setattr(solver, "solve_bvp", no_solving)
-    res = CliRunner().invoke(cli, ["all", "--replot", "--out", str(out)])
-    assert res.exit_code == 0, res.output
+def test_replicate_all_replot_redraws_every_figure_without_solving(quick_all, replotted):
+    """`replicate all --replot` on a copy of the quick run (conftest.replotted, with the
+    solver replaced by a failure): every figure redrawn from its CSV and sidecar, byte for byte
+    the PNG it was computed with, nothing solved, the replot in the run record and not in the
+    sidecar, each named in the table of times."""
+    out = replotted.out
     for spec in registry():
         png = f"figures/{spec.name}.png"
+        assert spec.name in replotted.figures
         assert (out / png).read_bytes() == (quick_all.out / png).read_bytes(), spec.name
         assert output.load_run(spec.name, out)["replotted_utc"]
-        assert any(line.split()[:1] == [spec.name] for line in res.output.splitlines())
+        assert "replotted_utc" not in json.loads((out / "data" / f"{spec.name}.json")
+                                                 .read_text())
+        assert any(line.split()[:1] == [spec.name] for line in replotted.text.splitlines())

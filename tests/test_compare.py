@@ -196,25 +196,28 @@ def _tracked(root):
             if p.is_file() and not p.name.endswith(output.RUN_SUFFIX) and p.name != ".lock"}
 
 
-@pytest.mark.xdist_group("regenerate")
-def test_regenerated_figures_are_identical_and_a_moved_number_is_named(tmp_path):
+def _copy_set(src: Path, dst: Path, name: str) -> None:
+    """The files of ``name``'s set under ``src`` (its sidecar, what it lists, its run record)
+    copied to the same places under ``dst``."""
+    side = output.paths(src, name)["json"]
+    rels = [*json.loads(side.read_text())["outputs"].values(),
+            *(p.relative_to(src).as_posix() for p in (side, output.paths(src, name)["run"]))]
+    for rel in rels:
+        (dst / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(src / rel, dst / rel)
+
+
+def test_regenerated_figures_are_identical_and_a_moved_number_is_named(quick_all, tmp_path):
     """Quick figures made twice into two folders, once by their commands one after another and
-    once as replicate all makes them, on two worker processes at once (replicate.batch):
+    once as replicate all makes them, on two worker processes at once (the session's
+    `replicate all --quick` run, conftest.quick_all, its sets of these figures copied):
     byte-identical tracked files (the run records aside) and `compare` exit 0; one number moved
     beyond the tolerance: exit 1 naming the column."""
-    from replicate.batch import run_all
-    from replicate.cli import run_config
-    from replicate.registry import registry
-
     runner = CliRunner()
     for fig in QUICK_FIGURES:
-        args = [fig, "--out", str(tmp_path / "one")] + ([] if fig == "fig2" else ["--quick"])
-        res = runner.invoke(cli, args)
+        res = runner.invoke(cli, [fig, "--quick", "--out", str(tmp_path / "one")])
         assert res.exit_code == 0, res.output
-    specs = [s for s in registry() if s.name in QUICK_FIGURES]
-    configs = {s.name: run_config(s.default_model, s.name != "fig2", None,
-                                  {o.name: o.default for o in s.options}) for s in specs}
-    run_all(specs, configs, tmp_path / "two", workers=2)
+        _copy_set(quick_all.out, tmp_path / "two", fig)
     one, two = _tracked(tmp_path / "one"), _tracked(tmp_path / "two")
     assert set(one) == set(two) and len(one) >= 3 * len(QUICK_FIGURES)
     assert [k for k in one if one[k] != two[k]] == []

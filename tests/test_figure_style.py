@@ -4,7 +4,8 @@ panels are lettered (a), (b), ... in order, every label is mathtext from the reg
 names such as ``lambda0`` or ``nm^2``), the title names the model, and laying a figure out and
 saving it costs one layout pass.
 
-The figures are redrawn from written outputs: those of the one ``replicate all --quick`` run,
+The figures are redrawn from written outputs: those of the one ``replicate all --quick`` run
+(as ``replicate all --replot`` draws them, conftest.replotted),
 the committed ``data/`` of the studies ``replicate all`` does not run (fold curves, AUTO-07p
 cross-check, accuracy, stress), and a quick run of the single-case commands.
 """
@@ -78,9 +79,9 @@ def _checks(name: str, fig) -> None:
 
 
 @pytest.mark.parametrize("name", [s.name for s in registry()])
-def test_every_figure_of_replicate_all_reads_at_a_glance(quick_all, name):
-    spec = _spec(name)
-    _check(name, spec.plot(load(spec, quick_all.out)))
+def test_every_figure_of_replicate_all_reads_at_a_glance(replotted, name):
+    """The figure as `replicate all --replot` drew it from the quick run and saved it."""
+    _check(name, replotted.figures[name])
 
 
 @pytest.mark.parametrize("name,output", COMMITTED)

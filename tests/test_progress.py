@@ -74,10 +74,11 @@ def test_progress_is_live_on_a_terminal(tmp_path):
     assert out.strip().splitlines()[-1].startswith("fig6: ")  # the final line, on stdout
 
 
-@pytest.mark.parametrize("name, extra, stderr_tty", [("fig4", [], False),
+@pytest.mark.parametrize("name, extra, stderr_tty", [("figS1", [], False),
                                                      ("fig2", ["--quiet"], True)])
 def test_no_progress_without_a_terminal_or_with_quiet(tmp_path, name, extra, stderr_tty):
-    """Exactly the final line (fig4's sweeps have failed warm steps: not reported either)."""
+    """Exactly the final line (Fig S1's sweeps restart and have failed warm steps, which
+    --verbose reports, test_verbose_...: not reported without it)."""
     code, out, err, _, _ = run([name, "--quick", "--out", str(tmp_path), *extra],
                                stderr_tty=stderr_tty)
     assert code == 0
