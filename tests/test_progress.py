@@ -23,11 +23,11 @@ def _terminal() -> tuple[int, int]:
     return master, slave
 
 
-def run(args: list[str], stdout_tty: bool = False, stderr_tty: bool = True):
-    """``replicate ARGS`` with stdout / stderr on pseudo-terminals or pipes; returns exit
-    status, stdout text, stderr text and the time (s after start) of the first stderr bytes
-    and of the exit."""
-    cmd = [sys.executable, "-c", "from replicate.cli import main; main()", *args]
+def run(args: list[str], stdout_tty: bool = False, stderr_tty: bool = True, prelude: str = ""):
+    """``replicate ARGS`` (``prelude`` run first) with stdout / stderr on pseudo-terminals or
+    pipes; returns exit status, stdout text, stderr text and the time (s after start) of the
+    first stderr bytes and of the exit."""
+    cmd = [sys.executable, "-c", prelude + "\nfrom replicate.cli import main; main()", *args]
     ptys = {}
     kw = {}
     for name, tty in (("stdout", stdout_tty), ("stderr", stderr_tty)):
@@ -63,15 +63,25 @@ def run(args: list[str], stdout_tty: bool = False, stderr_tty: bool = True):
             bufs["stderr"].decode(errors="replace"), first_err, done)
 
 
+#: Every BVP solve made to take 30 ms longer, without CPU: Fig S1's hundred solves last over
+#: three seconds however fast the machine (on an idle one its work takes about 2.3 s).
+SLOW_SOLVES = ("import time\nfrom replicate import solver\n_solve = solver.solve_bvp\n"
+               "def solve_bvp(*a, **k):\n    time.sleep(0.03)\n    return _solve(*a, **k)\n"
+               "solver.solve_bvp = solve_bvp\n")
+
+
 def test_progress_is_live_on_a_terminal(tmp_path):
-    code, out, err, first, done = run(["fig6", "--quick", "--out", str(tmp_path)])
+    """Fig S1 (the cheapest figure with both a trace and a sweep in lambda0), its solves
+    slowed (SLOW_SOLVES): the progress appears while the work goes on, not at its end."""
+    code, out, err, first, done = run(["figS1", "--quick", "--out", str(tmp_path)],
+                                      prelude=SLOW_SOLVES)
     assert code == 0, err
     frames = [f for f in err.replace("\r", "\n").split("\n") if f.strip()]
     assert any("trace in lambda0" in f for f in frames)  # the curve level, with its value
     assert any("sweep in" in f and "pt" in f for f in frames)  # the points level
     assert any("pN/nm" in f for f in frames)  # the current parameter value is shown
     assert first is not None and first < done - 2.0  # shown while the work goes on
-    assert out.strip().splitlines()[-1].startswith("fig6: ")  # the final line, on stdout
+    assert out.strip().splitlines()[-1].startswith("figS1: ")  # the final line, on stdout
 
 
 @pytest.mark.parametrize("name, extra, stderr_tty", [("figS1", [], False),
