@@ -5,9 +5,9 @@ names such as ``lambda0`` or ``nm^2``), the title names the model, and laying a 
 saving it costs one layout pass.
 
 The figures are redrawn from written outputs: those of the one ``replicate all --quick`` run
-(as ``replicate all --replot`` draws them, conftest.replotted),
-the committed ``data/`` of the studies ``replicate all`` does not run (fold curves, AUTO-07p
-cross-check, accuracy, stress), and a quick run of the single-case commands.
+(as ``replicate all --replot`` draws them, conftest.replotted), the committed ``data/`` of the
+studies ``replicate all`` does not run (fold curves, AUTO-07p cross-check, accuracy, stress),
+and a quick run of the single-case commands.
 """
 
 from __future__ import annotations
@@ -153,7 +153,8 @@ def test_the_checks_find_what_they_look_for():
 def test_a_figure_is_laid_out_once(monkeypatch, quick_all):
     """Placing the legends lays the figure out once, without pixels, and saving it does not
     lay it out again: one constrained-layout pass per figure (legend placement re-drew the
-    whole figure to measure it, about a second a figure)."""
+    whole figure to measure it, about a second a figure). Fig 2: the cheapest figure whose
+    legends are placed (three panels)."""
     from matplotlib.layout_engine import ConstrainedLayoutEngine
 
     from replicate.output import png_bytes
@@ -162,6 +163,6 @@ def test_a_figure_is_laid_out_once(monkeypatch, quick_all):
     execute = ConstrainedLayoutEngine.execute
     monkeypatch.setattr(ConstrainedLayoutEngine, "execute",
                         lambda self, fig: passes.append(1) or execute(self, fig))
-    spec = _spec("fig6")
+    spec = _spec("fig2")
     png_bytes(spec.plot(load(spec, quick_all.out)))
     assert len(passes) == 1
