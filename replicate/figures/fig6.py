@@ -123,5 +123,7 @@ SPEC = FigureSpec(
              "height at tol 1e-6: fold values within 1e-8 of a trace at tol 1e-7 (tests/"
              "test_continuation.py), at --quick too. Steepest points come "
              "from a cubic spline of the parameter against length on the traced points "
-             "(~6 nm apart): good to ~1e-3 relative.",
+             "(~6 nm apart): good to ~1e-3 relative where the curve turns; on a curve of "
+             "tubes throughout (kappa at lambda0 0.001, 10 points) the slope's maximum is "
+             "broad and its place moves with the sampling by ~5 % (86.0 or 90.1 pN nm).",
 )
