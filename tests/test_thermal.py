@@ -243,9 +243,10 @@ def test_maxwell_barrier_matches_the_landscape(curve, traced):
 # ---------------------------------------------------------------- the command
 
 
-def test_thermal_command_writes_its_set(tmp_path):
-    res = CliRunner().invoke(cli, ["thermal", "--quick", "--out", str(tmp_path)])
-    assert res.exit_code == 0, res.output
+def test_thermal_command_writes_its_set(quick_all):
+    """The set `replicate thermal --quick` writes, as the suite's one `replicate all --quick`
+    run made it (tests/conftest.py)."""
+    tmp_path = quick_all.out
     for name in ("thermal.csv", "thermal_density.csv", "thermal_curve.csv", "thermal.json"):
         assert (tmp_path / "data" / name).stat().st_size > 0
     assert (tmp_path / "figures" / "thermal.png").stat().st_size > 0
