@@ -22,6 +22,7 @@ import numpy as np
 from scipy.integrate import solve_bvp
 
 from . import model
+from .banded import banded_solves
 from .bvp import (
     AreaInterpolant,
     MeshTerms,
@@ -56,6 +57,9 @@ class SolverSettings:
         max_nodes: largest mesh solve_bvp may build (an integer >= n_initial).
         analytic_jacobian: pass the analytic Jacobians of model.py to solve_bvp (``False``: its
             finite-difference default; for benchmarks).
+        banded_lu: factor solve_bvp's Newton matrix with LAPACK's banded LU
+            (:mod:`replicate.banded`; ``False``: solve_bvp's SuperLU, the same steps to
+            rounding at about 1.3x the solve time; for benchmarks and checks).
         verify: re-solve every accepted solution at ``tol / 10`` from itself and reject it
             (SolveError) unless that converges to the same state (see :func:`verify`). Costs
             about one warm-started solve; catches spurious solutions beyond folds.
@@ -68,6 +72,7 @@ class SolverSettings:
     n_initial: int = 400
     max_nodes: int = 20000
     analytic_jacobian: bool = True
+    banded_lu: bool = True
     verify: bool = False
     max_seconds: float | None = None
 
@@ -79,7 +84,7 @@ class SolverSettings:
                                       high_open=True))
         put(self, "n_initial", check("n_initial", self.n_initial, 10, integer=True))
         put(self, "max_nodes", check("max_nodes", self.max_nodes, self.n_initial, integer=True))
-        for name in ("analytic_jacobian", "verify"):
+        for name in ("analytic_jacobian", "banded_lu", "verify"):
             if not isinstance(getattr(self, name), (bool, np.bool_)):
                 raise model.ParameterError(f"{name} = {getattr(self, name)!r} is not a bool; "
                                            "allowed: True or False")
@@ -95,7 +100,7 @@ class SolverSettings:
     def as_dict(self) -> dict[str, float | int | None]:
         return {"tol": self.tol, "bc_tol": self.boundary_tol, "n_initial": self.n_initial,
                 "max_nodes": self.max_nodes, "analytic_jacobian": self.analytic_jacobian,
-                "verify": self.verify, "max_seconds": self.max_seconds}
+                "banded_lu": self.banded_lu, "verify": self.verify, "max_seconds": self.max_seconds}
 
 
 class SolveError(RuntimeError):
@@ -472,7 +477,7 @@ def collocate(fun, bc, t: np.ndarray, y: np.ndarray, p, fun_jac, bc_jac,
         return who(pp) if callable(who) else who
 
     try:
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), banded_solves(settings.banded_lu):
             res = solve_bvp(watched, bc, t, y, p=p, fun_jac=fun_jac, bc_jac=bc_jac,
                             tol=settings.tol, bc_tol=settings.boundary_tol,
                             max_nodes=settings.max_nodes if max_nodes is None else max_nodes)
