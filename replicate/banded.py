@@ -243,14 +243,14 @@ def available() -> bool:
 
 
 def install() -> bool:
-    """Wrap scipy's two names once (idempotent); False (nothing done) when not
-    :func:`available`."""
+    """Wrap scipy's two names once (idempotent); whether the wrappers are in place (False when
+    not :func:`available`, or when something else replaced those names)."""
     if not available():
         return False
-    if _bvp.construct_global_jac is _ORIGINAL_JAC:
+    if _bvp.construct_global_jac is _ORIGINAL_JAC and _bvp.splu is _ORIGINAL_SPLU:
         _bvp.construct_global_jac = _global_jac
         _bvp.splu = _splu
-    return True
+    return _bvp.construct_global_jac is _global_jac and _bvp.splu is _splu
 
 
 @contextmanager
