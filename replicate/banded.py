@@ -98,7 +98,7 @@ class _Layout:
         return c * self.ldab + self.kl + self.ku + r - c
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=4)  # a mesh's layout serves its Newton steps; meshes change each solve
 def _layout(n: int, m: int, k: int, at_a: tuple[bool, ...]) -> _Layout:
     return _Layout(n, m, k, at_a)
 

@@ -128,7 +128,13 @@ class SpecGroup(OneLineErrors):
         return sorted(set(super().list_commands(ctx)) | {spec.name for spec in specs()})
 
     def get_command(self, ctx, name):
-        return super().get_command(ctx, name) or self._spec_commands().get(name)
+        cmd = super().get_command(ctx, name)
+        if cmd is None and not hasattr(self, "_commands_of_specs"):
+            from .registry import spec_named
+
+            spec = spec_named(name)  # one module, not all of them (~0.1 s a process)
+            cmd = None if spec is None else make_command(spec, name)
+        return cmd or self._spec_commands().get(name)
 
 
 def stacked(opts: list[Callable]) -> Callable:
@@ -415,4 +421,27 @@ def main() -> None:
     single_threaded_blas()
     np.seterr(all="ignore")
     signal.signal(signal.SIGTERM, _on_sigterm)
-    cli()
+    try:
+        cli()
+    except SystemExit as exc:
+        if exc.code in (0, None):
+            _exit_done()
+        raise
+
+
+def _exit_done() -> None:
+    """End a successful run without the interpreter's teardown of numpy, scipy, pandas and
+    matplotlib (~0.15 CPU-s a process, measured): every file was written and closed inside the
+    command, so only the two streams are flushed. Taken only when nothing else runs (no other
+    thread, no child process); otherwise the normal exit cleans them up."""
+    import multiprocessing
+    import threading
+
+    if threading.active_count() > 1 or multiprocessing.active_children():
+        return
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: the normal exit says so
+            return
+    os._exit(0)

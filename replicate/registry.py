@@ -32,9 +32,21 @@ def specs() -> list[FigureSpec]:
     return [import_module(f"{package}.{m}").SPEC for m in MODULES]
 
 
+def spec_named(name: str) -> FigureSpec | None:
+    """The spec called ``name`` (not an alias) if its module is named after it (``continue``:
+    ``commands.continue_``), importing that module only; None otherwise (:func:`specs` then
+    finds it, at the cost of importing every command)."""
+    package = __name__.rpartition(".")[0]
+    for m in MODULES:
+        if m.rpartition(".")[2].rstrip("_") == name.lower():
+            spec = import_module(f"{package}.{m}").SPEC
+            return spec if spec.name == name else None
+    return None
+
+
 def registry() -> list[FigureSpec]:
     """The specs ``replicate all`` runs (the paper's figures and the extensions), in order."""
     return [s for s in specs() if s.in_all]
 
 
-__all__ = ["MODULES", "registry", "specs"]
+__all__ = ["MODULES", "registry", "spec_named", "specs"]
