@@ -433,11 +433,12 @@ def _exit_done() -> None:
     """End a successful run without the interpreter's teardown of numpy, scipy, pandas and
     matplotlib (~0.15 CPU-s a process, measured): every file was written and closed inside the
     command, so only the two streams are flushed. Taken only when nothing else runs (no other
-    thread, no child process); otherwise the normal exit cleans them up."""
+    thread, no child process) and nothing watches the process (a profiler or coverage writes
+    its data at exit); otherwise the normal exit does its work."""
     import multiprocessing
     import threading
 
-    if threading.active_count() > 1 or multiprocessing.active_children():
+    if threading.active_count() > 1 or multiprocessing.active_children() or _watched():
         return
     for stream in (sys.stdout, sys.stderr):
         try:
@@ -445,3 +446,11 @@ def _exit_done() -> None:
         except (OSError, ValueError):  # a closed pipe: the normal exit says so
             return
     os._exit(0)
+
+
+def _watched() -> bool:
+    """A profiler, tracer, coverage or sys.monitoring tool is attached to this process."""
+    if sys.getprofile() is not None or sys.gettrace() is not None or "coverage" in sys.modules:
+        return True
+    monitoring = getattr(sys, "monitoring", None)
+    return monitoring is not None and any(monitoring.get_tool(i) for i in range(6))
