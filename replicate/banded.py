@@ -55,8 +55,9 @@ class _Layout:
     LAPACK's band storage ``ab`` (``2 kl + ku + 1`` rows) holds ``A[r, c]`` at
     ``ab[kl + ku + r - c, c]``; it is kept here transposed, C-ordered, so ``ab.T`` is the
     Fortran array LAPACK takes and ``flat = c * ldab + kl + ku + r - c``. Row and column both
-    move by ``n + k`` from one interval to the next, so an entry's ``flat`` moves by
-    ``(n + k) ldab``: the layout of ``m`` nodes is that of the first interval, shifted.
+    move by ``n + k`` from one interval to the next, so the bandwidths are those of the first
+    interval and the two ends; the collocation blocks are written by slices
+    (:class:`BandSystem`), the conditions at ``flat``.
     """
 
     def __init__(self, n: int, m: int, k: int, at_a: tuple[bool, ...]):
@@ -80,14 +81,9 @@ class _Layout:
         offsets = np.concatenate(offsets)
         self.kl = int(np.max(-offsets))
         self.ku = int(np.max(offsets))
-        self.ldab = ldab = 2 * self.kl + self.ku + 1
-        shift = (w * ldab * np.arange(m - 1)).reshape(-1, 1, 1)
-        self.flat = {name: self._flat(*np.broadcast_arrays(r, c)) + shift
-                     for name, (r, c) in first.items()}
-        for name in ("cont_lo", "cont_hi"):
-            self.flat[name] = self.flat[name][:, 0]
-        self.flat.update({name: self._flat(*np.broadcast_arrays(r, c))
-                          for name, (r, c) in ends.items()})
+        self.ldab = 2 * self.kl + self.ku + 1
+        self.n_a = n_a
+        self.flat = {name: self._flat(*np.broadcast_arrays(r, c)) for name, (r, c) in ends.items()}
         # scipy's ordering of rows (collocation interval by interval, then the conditions) and
         # of unknowns (y node by node, then p), in the band system
         self.row = np.concatenate([(row.T + w * np.arange(m - 1)[:, None]).ravel(), bc_row])
@@ -137,16 +133,22 @@ class BandSystem:
         at_a = ~np.any(dbc_dyb != 0, axis=1)
         lay = _layout(n, m, k, tuple(bool(s) for s in at_a))
         self.layout = lay
-        band = np.zeros(lay.size * lay.ldab)
+        band = np.zeros((m, n + k, lay.ldab))  # [node, unknown of the node, band row]
         d0, d1, dp = blocks
-        band[lay.flat["y0"]] = d0
-        band[lay.flat["y1"]] = d1
-        band[lay.flat["bc_y"]] = np.where(at_a[:, None], dbc_dya, dbc_dyb)
+        # interval i's rows r = n_a + (n + k) i + a: the entry of unknown u of node i + s sits
+        # at band row diag + a - u - (n + k) s, the same for every i (a slice per unknown)
+        diag = lay.kl + lay.ku + lay.n_a
+        for b in range(n):
+            band[:-1, b, diag - b: diag - b + n] = d0[:, :, b]
+            band[1:, b, diag - b - n - k: diag - b - k] = d1[:, :, b]
+        for j in range(k):
+            band[:-1, n + j, diag - n - j: diag - j] = dp[:, :, j]
+            band[:-1, n + j, diag] = -1.0  # p_{i+1} - p_i = 0, the row after the collocation
+            band[1:, n + j, diag - n - k] = 1.0
+        flat = band.reshape(-1)
+        flat[lay.flat["bc_y"]] = np.where(at_a[:, None], dbc_dya, dbc_dyb)
         if k:
-            band[lay.flat["p"]] = dp
-            band[lay.flat["bc_p"]] = dbc_dp
-            band[lay.flat["cont_lo"]] = -1.0
-            band[lay.flat["cont_hi"]] = 1.0
+            flat[lay.flat["bc_p"]] = dbc_dp
         self.band = band.reshape(lay.size, lay.ldab)
         self.lu = self.piv = None
 
@@ -163,12 +165,16 @@ class BandSystem:
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``J^-1 rhs`` with ``rhs`` and the result in scipy's ordering, shape (n m + k,)."""
         lay = self.layout
+        n, m, k, n_a = lay.n, lay.m, lay.k, lay.n_a
+        ncol = n * (m - 1)
         b = np.zeros(lay.size)
-        b[lay.row] = rhs
-        x, info = lapack.dgbtrs(self.lu, lay.kl, lay.ku, b, self.piv)
+        b[n_a: n_a + (n + k) * (m - 1)].reshape(m - 1, n + k)[:, :n] = \
+            rhs[:ncol].reshape(m - 1, n)
+        b[lay.row[ncol:]] = rhs[ncol:]
+        x, info = lapack.dgbtrs(self.lu, lay.kl, lay.ku, b, self.piv, overwrite_b=1)
         if info != 0:
             raise ValueError(f"dgbtrs: argument {-info} is invalid")
-        return x[lay.unknowns]
+        return np.concatenate([x.reshape(m, n + k)[:, :n].ravel(), x[n: n + k]])
 
     def dense(self) -> np.ndarray:
         """The matrix in scipy's ordering, dense (for checks; before :meth:`factor`)."""
