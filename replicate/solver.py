@@ -59,7 +59,7 @@ class SolverSettings:
             finite-difference default; for benchmarks).
         banded_lu: factor solve_bvp's Newton matrix with LAPACK's banded LU
             (:mod:`replicate.banded`; ``False``: solve_bvp's SuperLU, the same steps to
-            rounding at about 1.3x the solve time; for benchmarks and checks).
+            rounding at about 1.8x the solve time; for benchmarks and checks).
         verify: re-solve every accepted solution at ``tol / 10`` from itself and reject it
             (SolveError) unless that converges to the same state (see :func:`verify`). Costs
             about one warm-started solve; catches spurious solutions beyond folds.
