@@ -12,7 +12,7 @@ involves one end only (and the parameters) the same linear system is a band matr
 - the ``n_a`` conditions at ``a`` come first and those at ``b`` last,
 
 with ``n + n_a - 1`` diagonals below and ``2 n + k - n_a - 1`` above the main one (9 and 8
-here). LAPACK's ``gbtrf`` (Gaussian elimination with partial pivoting, which stays inside the
+for the height-controlled membrane BVP). LAPACK's ``gbtrf`` (Gaussian elimination with partial pivoting, which stays inside the
 band: the same pivots as a dense LU) and ``gbtrs`` solve it; built straight into band storage
 and factored, a Newton matrix costs about 1.7 ms. This is the classical treatment of the almost-block-diagonal collocation system
 (colsys/COLNEW; Ascher, Mattheij & Russell, *Numerical Solution of Boundary Value Problems for
