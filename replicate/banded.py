@@ -11,12 +11,13 @@ involves one end only (and the parameters) the same linear system is a band matr
   copy, the conditions at an end at that end's copy), and
 - the ``n_a`` conditions at ``a`` come first and those at ``b`` last,
 
-with ``n + n_a - 1`` diagonals below and ``2 n + k - n_a - 1`` above the main one (9 and 8
-for the height-controlled membrane BVP). LAPACK's ``gbtrf`` (Gaussian elimination with partial pivoting, which stays inside the
-band: the same pivots as a dense LU) and ``gbtrs`` solve it; built straight into band storage
-and factored, a Newton matrix costs about 1.7 ms. This is the classical treatment of the almost-block-diagonal collocation system
-(colsys/COLNEW; Ascher, Mattheij & Russell, *Numerical Solution of Boundary Value Problems for
-ODEs*, SIAM 1995, ch. 7).
+with ``n + n_a - 1`` diagonals below and ``2 n + k - n_a - 1`` above the main one (9 and 8 for
+the height-controlled membrane BVP). LAPACK's ``gbtrf`` (Gaussian elimination with partial
+pivoting, which stays inside the band: the same pivots as a dense LU) and ``gbtrs`` solve it;
+built straight into band storage and factored, a Newton matrix costs about 1.7 ms. This is the
+classical treatment of the almost-block-diagonal collocation system (colsys/COLNEW; Ascher,
+Mattheij & Russell, *Numerical Solution of Boundary Value Problems for ODEs*, SIAM 1995, ch.
+7).
 
 solve_bvp has no hook for its linear algebra, so :func:`install` wraps two names of its module,
 ``construct_global_jac`` and ``splu``. Inside :func:`banded_solves` (per thread) the Jacobian's
