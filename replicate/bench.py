@@ -1,5 +1,5 @@
 """Solver benchmark: cold and warm-started solve times, analytic vs finite-difference Jacobian,
-and the cost of one sweep step in each parameter.
+the banded LU against solve_bvp's SuperLU, and the cost of one sweep step in each parameter.
 
 Speed numbers belong here, never in timed tests. Times are wall-clock medians (ms) on whatever
 machine runs it; the targets are a warm-started solve at tol 1e-4 <= 30 ms, the analytic
@@ -37,7 +37,8 @@ def _median_ms(fn, repeat: int) -> tuple[float, object]:
 
 
 def bench_state(params: Params, settings: SolverSettings, repeat: int = 7) -> dict[str, float]:
-    """Cold and warm times (ms, medians) and node counts, analytic and FD Jacobian."""
+    """Cold and warm times (ms, medians) and node counts, analytic and FD Jacobian; the warm
+    time with SuperLU instead of the banded LU."""
     row: dict[str, float] = {}
     for label, analytic in (("analytic", True), ("fd", False)):
         s = replace(settings, analytic_jacobian=analytic)
@@ -52,6 +53,12 @@ def bench_state(params: Params, settings: SolverSettings, repeat: int = 7) -> di
         row[f"warm_nodes_{label}"] = warm.n_nodes
     row["fd_over_analytic_warm"] = row["warm_ms_fd"] / row["warm_ms_analytic"]
     row["fd_over_analytic_cold"] = row["cold_ms_fd"] / row["cold_ms_analytic"]
+    # the same warm solve with solve_bvp's SuperLU instead of the banded LU (replicate.banded)
+    s = replace(settings, banded_lu=False)
+    guess = equilibrium(params.with_(lambda0=params.lambda0 * (1 + WARM_OFFSET)), settings=s)
+    row["warm_ms_superlu"], _ = _median_ms(lambda: solve(params, guess=guess, settings=s),
+                                           repeat)
+    row["superlu_over_banded_warm"] = row["warm_ms_superlu"] / row["warm_ms_analytic"]
     return row
 
 
@@ -124,7 +131,8 @@ def format_steps(rows: list[dict[str, object]]) -> str:
 def format_table(rows: list[dict[str, object]]) -> str:
     """Fixed-width table of :func:`run` rows."""
     head = (f"{'state':<5} {'tol':>6} | {'cold ms':>8} {'warm ms':>8} {'nodes':>6} | "
-            f"{'FD cold':>8} {'FD warm':>8} {'nodes':>6} | {'FD/an warm':>10} {'cold':>6}")
+            f"{'FD cold':>8} {'FD warm':>8} {'nodes':>6} | {'FD/an warm':>10} {'cold':>6} | "
+            f"{'SuperLU warm':>12} {'x':>5}")
     lines = [head, "-" * len(head)]
     for r in rows:
         if "error" in r:
@@ -134,5 +142,6 @@ def format_table(rows: list[dict[str, object]]) -> str:
             f"{r['state']:<5} {r['tol']:>6.0e} | {r['cold_ms_analytic']:8.1f} "
             f"{r['warm_ms_analytic']:8.1f} {r['warm_nodes_analytic']:6d} | "
             f"{r['cold_ms_fd']:8.1f} {r['warm_ms_fd']:8.1f} {r['warm_nodes_fd']:6d} | "
-            f"{r['fd_over_analytic_warm']:10.1f} {r['fd_over_analytic_cold']:6.1f}")
+            f"{r['fd_over_analytic_warm']:10.1f} {r['fd_over_analytic_cold']:6.1f} | "
+            f"{r['warm_ms_superlu']:12.1f} {r['superlu_over_banded_warm']:5.2f}")
     return "\n".join(lines)
