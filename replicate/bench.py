@@ -2,9 +2,12 @@
 the banded LU against solve_bvp's SuperLU, and the cost of one sweep step in each parameter.
 
 Speed numbers belong here, never in timed tests. Times are wall-clock medians (ms) on whatever
-machine runs it; the targets are a warm-started solve at tol 1e-4 <= 30 ms, the analytic
-Jacobian >= 3x faster than solve_bvp's finite differences (issue 2), and a warm step in the coat
-area <= 1.5x a warm step in the tension (issue 12).
+machine runs it; the targets are a warm-started solve at tol 1e-4 <= 30 ms (7-8 ms with the
+banded LU, 15-18 ms with SuperLU on the project's machine) and a warm step in the coat area
+<= 1.5x a warm step in the tension (issue 12). Issue 2 asked for the analytic Jacobian to be
+>= 3x faster than solve_bvp's finite differences; it measures ~1.1x: solve_bvp's finite
+differences are vectorised over the mesh (n + k extra right-hand sides per Jacobian), so the
+Jacobian is a small part of a solve either way.
 """
 
 from __future__ import annotations
