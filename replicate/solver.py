@@ -590,14 +590,14 @@ class _Watch:
         h = np.diff(x0)
         if not np.array_equal(x, x0[:-1] + 0.5 * h):
             return
-        col = y0[:, 1:] - y0[:, :-1] - h / 6.0 * (f0[:, :-1] + f0[:, 1:] + 4.0 * f)
-        rho = float(np.max(np.abs(col) / (h * (1.0 + np.abs(f)))))
         if x0.size != self.mesh:  # a new mesh: its first state is the interpolated start
             self.mesh, self.best, self.since = x0.size, math.inf, 0
             self.first = self.first or x0.size
             return
         if x0.size < STALL_GROWTH * self.first:  # the guess's mesh, or not refined far yet
             return
+        col = y0[:, 1:] - y0[:, :-1] - h / 6.0 * (f0[:, :-1] + f0[:, 1:] + 4.0 * f)
+        rho = float(np.max(np.abs(col) / (h * (1.0 + np.abs(f)))))
         if rho < self.best / STALL_FACTOR:
             self.best, self.since = rho, 0
             return
