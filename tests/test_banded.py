@@ -56,7 +56,7 @@ def test_band_matrix_is_scipys_and_solves_as_superlu(n, m, k, split, seed):
 def test_coupled_conditions_use_scipys_matrix():
     n, m, k = 2, 4, 0
     h, pieces, dya, dyb, _ = _problem(n, m, k, 1, 3)
-    dya[1] = 1.0  # a periodic-like condition touches both ends
+    dya[1] = dyb[1] = 1.0  # a periodic-like condition touches both ends
     with banded.banded_solves():
         J = _bvp.construct_global_jac(n, m, k, *_bvp.compute_jac_indices(n, m, k), h,
                                       pieces[0], pieces[1], None, None, dya, dyb, None)
