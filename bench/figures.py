@@ -12,7 +12,9 @@ solves by kind (cold / warm / trace / pulled / fold: count, failed, CPU; those o
 workers from its run record). Then the totals: wall, CPU of the whole run
 (this process and every child), and the CPU per solve against the warm-solve floor (the
 median CPU of a warm-started solve of a dome from a state 5 % away in lambda0, measured
-here): the factor CPU / (solves x floor) says how much of the run is not solving.
+here): the factor CPU / (solves x floor) says how much of the run is not solving, and its
+two parts are printed beside it (the solves' own CPU against solves x floor: how much harder
+the run's solves are than the floor's small warm dome; the CPU outside solves).
 The machine may be shared: the CPU seconds are the steadier number.
 """
 
@@ -84,7 +86,7 @@ def main() -> None:
         f"{k:>5} n  fail  cpu s" for k in KINDS)
     print(head)
     print("-" * len(head))
-    solves = 0
+    solves, solve_cpu = 0, 0.0
     for name, st in stats.items():
         par = records.get(name, {}).get("parallel") or {}
         if par.get("workers", 0) > 1 or par.get("dask"):  # fig8's lines ran elsewhere
@@ -95,9 +97,14 @@ def main() -> None:
         cells = " | ".join(f"{st['calls'].get(k, 0):>7} {st['failed'].get(k, 0):>5} "
                            f"{st['solve_cpu'].get(k, 0.0):>6.1f}" for k in KINDS)
         solves += sum(st["calls"].values())
+        solve_cpu += sum(st["solve_cpu"].values())
         print(f"{name:<36} {seconds:>7.1f} {st['cpu']:>7.1f} | {cells}")
     print(f"{'total':<36} {wall:>7.1f} {cpu:>7.1f} | {solves} solves, CPU / (solves x floor) "
           f"= {cpu / (solves * floor):.2f}")
+    # the factor's two parts: what a solve costs against the floor, and the CPU outside solves
+    print(f"{'':<36} {'':>7} {'':>7} | solves' CPU {solve_cpu:.1f} s = "
+          f"{solve_cpu / (solves * floor):.2f} x solves x floor; outside solves "
+          f"{cpu - solve_cpu:.1f} s ({(cpu - solve_cpu) / cpu:.0%})")
 
 
 if __name__ == "__main__":
