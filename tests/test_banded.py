@@ -12,6 +12,7 @@ from scipy.integrate import solve_bvp
 from scipy.sparse.linalg import splu
 
 from replicate import banded
+from replicate.model import ParameterError
 from replicate.solver import SolverSettings, solve_controlled
 
 pytestmark = pytest.mark.skipif(not banded.available(), reason="scipy's solve_bvp has changed")
@@ -123,3 +124,5 @@ def test_membrane_solve_matches_superlu(state, request):
 def test_settings_record_the_choice():
     assert SolverSettings().as_dict()["banded_lu"] is True
     assert SolverSettings(banded_lu=False).as_dict()["banded_lu"] is False
+    with pytest.raises(ParameterError, match="banded_lu"):
+        SolverSettings(banded_lu="yes")
