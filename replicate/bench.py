@@ -39,6 +39,14 @@ def _median_ms(fn, repeat: int) -> tuple[float, object]:
     return statistics.median(times), out
 
 
+def _warm_ms(params: Params, settings: SolverSettings, repeat: int) -> tuple[float, object]:
+    """Median time (ms) of a solve of ``params`` warm-started from the state
+    :data:`WARM_OFFSET` away in lambda0, and the solution."""
+    guess = equilibrium(params.with_(lambda0=params.lambda0 * (1 + WARM_OFFSET)),
+                        settings=settings)
+    return _median_ms(lambda: solve(params, guess=guess, settings=settings), repeat)
+
+
 def bench_state(params: Params, settings: SolverSettings, repeat: int = 7) -> dict[str, float]:
     """Cold and warm times (ms, medians) and node counts, analytic and FD Jacobian; the warm
     time with SuperLU instead of the banded LU."""
@@ -47,9 +55,7 @@ def bench_state(params: Params, settings: SolverSettings, repeat: int = 7) -> di
         s = replace(settings, analytic_jacobian=analytic)
         cold_ms, cold = _median_ms(lambda s=s: equilibrium(params, settings=s),
                                    max(1, repeat // 2))
-        guess = equilibrium(params.with_(lambda0=params.lambda0 * (1 + WARM_OFFSET)), settings=s)
-        warm_ms, warm = _median_ms(lambda s=s, g=guess: solve(params, guess=g, settings=s),
-                                   repeat)
+        warm_ms, warm = _warm_ms(params, s, repeat)
         row[f"cold_ms_{label}"] = cold_ms
         row[f"cold_nodes_{label}"] = cold.n_nodes
         row[f"warm_ms_{label}"] = warm_ms
@@ -57,10 +63,7 @@ def bench_state(params: Params, settings: SolverSettings, repeat: int = 7) -> di
     row["fd_over_analytic_warm"] = row["warm_ms_fd"] / row["warm_ms_analytic"]
     row["fd_over_analytic_cold"] = row["cold_ms_fd"] / row["cold_ms_analytic"]
     # the same warm solve with solve_bvp's SuperLU instead of the banded LU (replicate.banded)
-    s = replace(settings, banded_lu=False)
-    guess = equilibrium(params.with_(lambda0=params.lambda0 * (1 + WARM_OFFSET)), settings=s)
-    row["warm_ms_superlu"], _ = _median_ms(lambda: solve(params, guess=guess, settings=s),
-                                           repeat)
+    row["warm_ms_superlu"], _ = _warm_ms(params, replace(settings, banded_lu=False), repeat)
     row["superlu_over_banded_warm"] = row["warm_ms_superlu"] / row["warm_ms_analytic"]
     return row
 

@@ -489,19 +489,22 @@ def barrier_at(curve: CurveAnalysis, lambda0: float, settings: SolverSettings | 
     """
     settings = settings or curve.problem.settings
     family = PullFamily(curve.problem.base.with_(lambda0=lambda0), settings, edge)
-    centres = free_heights_nm(curve, lambda0)
-    if len(centres) != 3:
-        raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(centres)} free states, not 3 "
-                         "(outside the bistable window?)")
+
+    def three(found: Sequence) -> Sequence:
+        if len(found) != 3:
+            raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(found)} free states, not 3 "
+                             "(outside the bistable window?)")
+        return found
+
+    centres = three(free_heights_nm(curve, lambda0))
     nearest = [min(curve.branch.points, key=lambda p, c=c: abs(p.height - c)).state
                for c in centres]
     try:
         brackets = _brackets(family, centres, [warm_start(s) for s in nearest])
     except SolveError:
-        free = family_zeros(curve, lambda0, settings, rtol=1e-9, xtol_nm=BRACKET_XTOL_NM)
-        if len(free) != 3:
-            raise ValueError(f"lambda0 = {lambda0:g} pN/nm: {len(free)} free states, not 3 "
-                             "(outside the bistable window?)") from None
+        brackets = None  # the estimates missed: the lambda0 family's free states centre them
+    if brackets is None:
+        free = three(family_zeros(curve, lambda0, settings, rtol=1e-9, xtol_nm=BRACKET_XTOL_NM))
         brackets = _brackets(family, [s.length_nm for s in free],
                              [family.solve_at_height(s.length_nm, s) for s in free])
     states = [refine_zero(family, lo, hi) for lo, hi in brackets]

@@ -104,14 +104,13 @@ def compute(cfg: RunConfig) -> FigureData:
     if reason:
         raise FigureError(f"AUTO cross-check unavailable: {reason}")
     table, summaries = [], []
-    rtol = RTOL
     for case in cases(cfg):
         try:
             check = cross_check(case.base, case.lo, case.hi, cfg.settings)
         except AutoError as exc:
             raise FigureError(f"AUTO cross-check of {case.name} failed: {exc}") from None
-        table += rows(case, check, rtol)
-        summaries.append({"case": case.name, "agrees": check.agrees(rtol),
+        table += rows(case, check)
+        summaries.append({"case": case.name, "agrees": check.agrees(RTOL),
                           "project_seconds": check.project_seconds,
                           "auto_seconds": check.auto_seconds,
                           "project_cpu_seconds": check.project_cpu_seconds,
@@ -122,7 +121,7 @@ def compute(cfg: RunConfig) -> FigureData:
     df = pd.DataFrame(table)
     why = (f"--quick (tol {cfg.settings.tol:g}): its folds are solved tight at the fold too"
            if cfg.quick else f"tol {cfg.settings.tol:g}")
-    result = {"rtol": rtol, "rtol_reason": why,
+    result = {"rtol": RTOL, "rtol_reason": why,
               "agree": all(s["agrees"] for s in summaries), "cases": summaries,
               "table": table_markdown(df)}
     return FigureData(df, {"solver": cfg.settings.as_dict(), "result": result})

@@ -261,8 +261,8 @@ def compute(cfg: RunConfig) -> FigureData:
     for m in (model, "published" if model == "variational" else "variational"):
         # the other model's curve is not drawn, only its plateau and overshoot are read: the
         # coarse steps (the end state and the refined peak do not depend on the path's steps)
-        rows, c = (bare_rows(m, settings, step, QUICK_BARE_STEP) if m == model
-                   else bare_rows(m, settings, QUICK_BARE_STEP, QUICK_BARE_STEP))
+        rows, c = bare_rows(m, settings, step if m == model else QUICK_BARE_STEP,
+                            QUICK_BARE_STEP)
         checks += c
         bare += rows if m == model else []
     meta = {
