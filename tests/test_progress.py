@@ -8,11 +8,11 @@ import pty
 import select
 import struct
 import subprocess
-import sys
 import termios
 import time
 
 import pytest
+from cli_helpers import cli_script
 
 
 def _terminal() -> tuple[int, int]:
@@ -27,7 +27,7 @@ def run(args: list[str], stdout_tty: bool = False, stderr_tty: bool = True, prel
     """``replicate ARGS`` (``prelude`` run first) with stdout / stderr on pseudo-terminals or
     pipes; returns exit status, stdout text, stderr text and the time (s after start) of the
     first stderr bytes and of the exit."""
-    cmd = [sys.executable, "-c", prelude + "\nfrom replicate.cli import main; main()", *args]
+    cmd = [*cli_script(prelude), *args]
     ptys = {}
     kw = {}
     for name, tty in (("stdout", stdout_tty), ("stderr", stderr_tty)):
